@@ -1,0 +1,658 @@
+"""Exact dynamic programming on a :class:`~tdlab.mdp.FiniteMDP`.
+
+Every solver is vectorized over states: a Bellman backup of all ``(s, a)`` pairs
+is one (sparse) matrix-vector product ``P_stacked @ V`` of shape ``(A*S,)``; no
+Python loop ever runs over states.
+
+Solvers and their stopping rules (``tol`` is the accuracy asked for):
+
+* :func:`value_iteration` (Bellman 1957): Jacobi sweeps ``V <- max_a Q(V)``,
+  stopped when ``||V_{k+1} - V_k|| < tol (1 - gamma) / (2 gamma)``. Then the
+  greedy policy is ``tol``-optimal and ``||V_{k+1} - V*|| < tol / 2``
+  (Puterman 1994, Thm 6.3.1). ``variant="gauss-seidel"`` updates blocks of
+  states in place, ordered by distance to a terminal state, so values flow
+  from the goal outward within one sweep (same bound, Puterman Thm 6.3.4).
+* :func:`policy_iteration` (Howard 1960): exact evaluation by a sparse linear
+  solve, greedy improvement that keeps the incumbent action on ties, stops when
+  the policy is stable (exactly optimal).
+* :func:`modified_policy_iteration` (Puterman & Shin 1978): greedy step plus
+  ``m`` partial evaluation sweeps; the value-iteration stopping rule.
+* :func:`backward_induction`: the finite-horizon optimum for ``H`` steps to go,
+  with a time-dependent policy. A Gymnasium ``TimeLimit`` makes a problem
+  finite-horizon, and its optimum can differ from the discounted one.
+* :func:`evaluate_policy`: ``V^pi`` of a deterministic ``(S,)`` or stochastic
+  ``(S, A)`` policy, exactly or iteratively.
+
+With ``gamma = 1`` there is no contraction, so the bound is not available
+(``bound`` is None); the MDP must let every state reach a terminal state, and
+policy iteration starts from a proper policy (one that reaches a terminal
+state from everywhere) so that every evaluation is finite.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from scipy.sparse import csgraph
+
+from tdlab.errors import ConfigError, MDPError, UnknownNameError, suggest
+from tdlab.mdp.finite import FiniteMDP
+
+#: Relative tolerance under which two action values count as tied.
+TIE_RTOL = 1e-9
+
+
+@dataclass
+class SolveResult:
+    """What a DP solver returns.
+
+    Attributes:
+        V: state values, shape ``(S,)``.
+        Q: action values, shape ``(S, A)``.
+        policy: greedy action per state, shape ``(S,)`` (ties -> lowest index).
+        iterations: sweeps (value iteration) or improvement steps (policy iteration).
+        converged: whether the stopping rule was met before ``max_iter``.
+        residual: sup-norm of the last change of V (the Bellman residual).
+        seconds: wall time of the solve.
+        method: the solver's kebab-case name.
+        gamma: the discount factor used.
+        bound: guaranteed ``||V^policy - V*||_inf`` when known (None otherwise).
+        trace: per-sweep records when asked for with ``trace=True``.
+    """
+
+    V: np.ndarray
+    Q: np.ndarray
+    policy: np.ndarray
+    iterations: int
+    converged: bool
+    residual: float
+    seconds: float
+    method: str
+    gamma: float
+    bound: float | None = None
+    trace: list[dict[str, Any]] | None = None
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready summary (lists instead of arrays)."""
+        return {
+            "method": self.method,
+            "gamma": self.gamma,
+            "iterations": int(self.iterations),
+            "converged": bool(self.converged),
+            "residual": float(self.residual),
+            "bound": None if self.bound is None else float(self.bound),
+            "seconds": float(self.seconds),
+            "V": self.V.tolist(),
+            "policy": self.policy.astype(int).tolist(),
+            "Q": self.Q.tolist(),
+            **{k: v for k, v in self.extra.items() if isinstance(v, (int, float, str, bool, type(None)))},
+        }
+
+
+@dataclass
+class FiniteHorizonResult(SolveResult):
+    """Backward induction's result: ``V``, ``Q`` and ``policy`` are those at time 0.
+
+    Attributes:
+        horizon: the number of steps ``H``.
+        V_t: values with ``H - t`` steps to go, shape ``(H + 1, S)`` (``V_t[H] = 0``).
+        policy_t: the optimal action at time ``t``, shape ``(H, S)``.
+    """
+
+    horizon: int = 0
+    V_t: np.ndarray = field(default_factory=lambda: np.zeros((1, 0)))
+    policy_t: np.ndarray = field(default_factory=lambda: np.zeros((0, 0), dtype=np.int64))
+
+
+# ---------------------------------------------------------------------- helpers
+def _backup(mdp: FiniteMDP, V: np.ndarray) -> np.ndarray:
+    """``Q(s, a) = r(s, a) + gamma * sum_s2 P(s2|s,a) V(s2)`` as an ``(A, S)`` array.
+
+    Terminal states get Q = 0 (absorbing, zero value).
+    """
+    A, S = mdp.num_actions, mdp.num_states
+    Q = mdp.P_stacked @ V
+    Q = np.asarray(Q).reshape(A, S)
+    Q *= mdp.gamma
+    Q += mdp.R_sa
+    Q[:, mdp.terminal] = 0.0
+    return Q
+
+
+def q_from_v(mdp: FiniteMDP, V: np.ndarray) -> np.ndarray:
+    """Action values of the one-step lookahead on ``V``, shape ``(S, A)``.
+
+    >>> from tdlab.mdp.examples import two_state_mdp
+    >>> q_from_v(two_state_mdp(), np.zeros(2))
+    array([[0., 1.],
+           [2., 0.]])
+    """
+    V = _check_values(mdp, V)
+    return _backup(mdp, V).T.copy()
+
+
+def greedy_policy(
+    mdp: FiniteMDP | None = None, V: np.ndarray | None = None, Q: np.ndarray | None = None
+) -> np.ndarray:
+    """Greedy policy from ``Q`` (shape ``(S, A)``) or from ``V`` via the model.
+
+    Ties (action values within a relative ``1e-9``) go to the lowest action
+    index, so the answer is deterministic and the same across solvers.
+    """
+    if Q is None:
+        if mdp is None or V is None:
+            raise ConfigError("greedy_policy needs Q, or both mdp and V.")
+        Q = q_from_v(mdp, V)
+    Q = np.asarray(Q, dtype=float)
+    if Q.ndim != 2:
+        raise ConfigError(f"Q must have shape (S, A), got {Q.shape}.")
+    return _greedy_rows(Q)
+
+
+def _greedy_rows(Q: np.ndarray) -> np.ndarray:
+    best = Q.max(axis=1, keepdims=True)
+    tied = Q >= best - TIE_RTOL * np.maximum(1.0, np.abs(best))
+    return np.argmax(tied, axis=1).astype(np.int64)
+
+
+def _check_values(mdp: FiniteMDP, V: np.ndarray) -> np.ndarray:
+    V = np.asarray(V, dtype=float)
+    if V.shape != (mdp.num_states,):
+        raise MDPError(f"V must have shape ({mdp.num_states},), got {V.shape}.")
+    return V
+
+
+def _check_tol(tol: float, max_iter: int) -> None:
+    if not (np.isfinite(tol) and tol > 0):
+        raise ConfigError(f"tol must be a positive number, got {tol!r}.")
+    if int(max_iter) < 1:
+        raise ConfigError(f"max_iter must be a positive integer, got {max_iter!r}.")
+
+
+def _vi_threshold(gamma: float, tol: float) -> float:
+    """Residual below which the greedy policy is tol-optimal (Puterman 6.3.1)."""
+    if gamma == 0.0:
+        return np.inf
+    if gamma == 1.0:
+        return tol
+    return tol * (1.0 - gamma) / (2.0 * gamma)
+
+
+def _policy_bound(gamma: float, residual: float) -> float | None:
+    """``||V^pi - V*|| <= 2 gamma delta / (1 - gamma)`` for the greedy policy."""
+    if gamma == 1.0:
+        return None
+    return 2.0 * gamma * residual / (1.0 - gamma)
+
+
+def _finish(
+    mdp: FiniteMDP,
+    V: np.ndarray,
+    method: str,
+    iterations: int,
+    converged: bool,
+    residual: float,
+    t0: float,
+    bound: float | None,
+    trace: list[dict[str, Any]] | None,
+    **extra: Any,
+) -> SolveResult:
+    Q = _backup(mdp, V).T.copy()
+    return SolveResult(
+        V=V,
+        Q=Q,
+        policy=_greedy_rows(Q),
+        iterations=iterations,
+        converged=converged,
+        residual=float(residual),
+        seconds=time.perf_counter() - t0,
+        method=method,
+        gamma=mdp.gamma,
+        bound=bound,
+        trace=trace,
+        extra=extra,
+    )
+
+
+def distance_order(mdp: FiniteMDP) -> np.ndarray:
+    """States sorted by breadth-first distance to the nearest terminal state.
+
+    States that cannot reach a terminal state come last, in index order.
+    Used to order Gauss-Seidel sweeps so values flow outward from the goals.
+    """
+    S = mdp.num_states
+    if not mdp.terminal.any():
+        return np.arange(S)
+    G = mdp.transition_graph()
+    term = np.flatnonzero(mdp.terminal)
+    # Distances on the reversed graph from a virtual node joined to every terminal.
+    sink = sp.csr_matrix((np.ones(term.size), (term, np.zeros(term.size, int))), shape=(S, 1))
+    full = sp.bmat([[G, sink], [None, sp.csr_matrix((1, 1))]], format="csr")
+    dist = csgraph.shortest_path(full.T.tocsr(), unweighted=True, indices=S, directed=True)
+    d = dist[:S]
+    return np.lexsort((np.arange(S), d))
+
+
+# ---------------------------------------------------------------------- evaluation
+def evaluate_policy(
+    mdp: FiniteMDP,
+    policy: np.ndarray,
+    method: str = "exact",
+    tol: float = 1e-10,
+    max_iter: int = 100_000,
+    V0: np.ndarray | None = None,
+) -> SolveResult:
+    """``V^pi`` of a deterministic ``(S,)`` or stochastic ``(S, A)`` policy.
+
+    Args:
+        mdp: the model.
+        policy: action indices of shape ``(S,)`` or probabilities of shape ``(S, A)``.
+        method: ``"exact"`` (a sparse linear solve of ``(I - gamma P_pi) V = r_pi``)
+            or ``"iterative"`` (sweeps until ``||V - V^pi|| < tol``).
+        tol: accuracy of the iterative method.
+        max_iter: most sweeps of the iterative method.
+        V0: starting values of the iterative method.
+
+    Returns:
+        A :class:`SolveResult`; ``policy`` there is the greedy policy of ``V^pi``.
+
+    Raises:
+        MDPError: for a malformed policy, or with gamma = 1 a policy under which
+            some state never reaches a terminal state (its value would diverge).
+
+    >>> from tdlab.mdp.examples import two_state_mdp
+    >>> res = evaluate_policy(two_state_mdp(), np.array([1, 1]))  # always Switch
+    >>> np.round(res.V, 6)  # V(0) = 1 / (1 - 0.81), V(1) = 0.9 V(0)
+    array([5.263158, 4.736842])
+    """
+    t0 = time.perf_counter()
+    pi = mdp.as_stochastic(policy)
+    if mdp.gamma == 1.0:
+        mdp.check_terminates(pi)
+    if method == "exact":
+        V = _exact_values(mdp, pi)
+        return _finish(mdp, V, "exact-evaluation", 1, True, 0.0, t0, 0.0, None)
+    if method != "iterative":
+        raise UnknownNameError(f"unknown evaluation method {method!r}; use 'exact' or 'iterative'.")
+    _check_tol(tol, max_iter)
+    P_pi = mdp.policy_matrix(pi)
+    r_pi = np.einsum("sa,as->s", pi, mdp.R_sa)
+    live = (~mdp.terminal).astype(float)
+    r_pi = r_pi * live
+    g = mdp.gamma
+    # ||V_k - V^pi|| <= gamma delta / (1 - gamma): stop when that is below tol.
+    thr = tol if g == 1.0 else (np.inf if g == 0 else tol * (1 - g) / g)
+    V = np.zeros(mdp.num_states) if V0 is None else _check_values(mdp, V0).copy()
+    V[mdp.terminal] = 0.0
+    delta = np.inf
+    k = 0
+    for k in range(1, int(max_iter) + 1):
+        V_new = r_pi + g * live * np.asarray(P_pi @ V).ravel()
+        delta = float(np.max(np.abs(V_new - V))) if V.size else 0.0
+        V = V_new
+        if delta < thr:
+            break
+    converged = delta < thr
+    bound = None if g == 1.0 else g * delta / (1 - g)
+    return _finish(mdp, V, "iterative-evaluation", k, converged, delta, t0, bound, None)
+
+
+def _exact_values(mdp: FiniteMDP, pi: np.ndarray) -> np.ndarray:
+    """Solve ``(I - gamma P_pi) V = r_pi`` on the non-terminal states."""
+    S = mdp.num_states
+    live = np.flatnonzero(~mdp.terminal)
+    V = np.zeros(S)
+    if live.size == 0:
+        return V
+    r_pi = np.einsum("sa,as->s", pi, mdp.R_sa)[live]
+    P_pi = mdp.policy_matrix(pi)
+    g = mdp.gamma
+    if sp.issparse(P_pi):
+        M = sp.identity(live.size, format="csc") - g * sp.csr_matrix(P_pi)[live][:, live].tocsc()
+        with np.errstate(all="ignore"):
+            x = spla.spsolve(M.tocsc(), r_pi)
+    else:
+        M = np.eye(live.size) - g * np.asarray(P_pi)[np.ix_(live, live)]
+        try:
+            x = np.linalg.solve(M, r_pi)
+        except np.linalg.LinAlgError:
+            x = np.full(live.size, np.nan)
+    if not np.all(np.isfinite(x)):
+        raise MDPError(
+            "policy evaluation is singular: under this policy some states never reach a "
+            "terminal state with gamma = 1; use gamma < 1 or a proper policy."
+        )
+    V[live] = x
+    return V
+
+
+# ---------------------------------------------------------------------- control
+def value_iteration(
+    mdp: FiniteMDP,
+    tol: float = 1e-6,
+    max_iter: int = 1_000_000,
+    V0: np.ndarray | None = None,
+    variant: str = "jacobi",
+    blocks: int = 64,
+    trace: bool = False,
+    callback: Callable[[int, np.ndarray, float], None] | None = None,
+) -> SolveResult:
+    """Value iteration that stops once its greedy policy is ``tol``-optimal.
+
+    Args:
+        mdp: the model.
+        tol: wanted accuracy: the greedy policy's value is within ``tol`` of V*
+            (and the returned V within ``tol / 2``); with gamma = 1 the sweeps
+            stop at a residual below ``tol`` and no bound is claimed.
+        max_iter: most sweeps.
+        V0: starting values (zeros by default).
+        variant: ``"jacobi"`` (synchronous sweeps) or ``"gauss-seidel"`` (in-place
+            sweeps over blocks of states ordered by distance to a terminal state).
+        blocks: number of blocks of the Gauss-Seidel variant.
+        trace: record V, the greedy policy and the residual of every sweep.
+        callback: called as ``callback(sweep, V, residual)`` after each sweep.
+
+    Returns:
+        A :class:`SolveResult` with ``bound`` = the guaranteed policy loss.
+
+    >>> from tdlab.mdp.examples import two_state_mdp
+    >>> res = value_iteration(two_state_mdp(), tol=1e-8)
+    >>> res.policy, np.round(res.V, 6), res.converged
+    (array([1, 0]), array([19., 20.]), True)
+    """
+    _check_tol(tol, max_iter)
+    if variant not in ("jacobi", "gauss-seidel"):
+        raise UnknownNameError(f"unknown value-iteration variant {variant!r}; use 'jacobi' or 'gauss-seidel'.")
+    t0 = time.perf_counter()
+    thr = _vi_threshold(mdp.gamma, tol)
+    V = np.zeros(mdp.num_states) if V0 is None else _check_values(mdp, V0).copy()
+    V[mdp.terminal] = 0.0
+    records: list[dict[str, Any]] | None = [] if trace else None
+    sweep = _gauss_seidel_sweeper(mdp, blocks) if variant == "gauss-seidel" else None
+    delta = np.inf
+    k = 0
+    for k in range(1, int(max_iter) + 1):
+        if sweep is None:
+            Q = _backup(mdp, V)
+            V_new = Q.max(axis=0)
+            delta = float(np.max(np.abs(V_new - V))) if V.size else 0.0
+            V = V_new
+        else:
+            delta = sweep(V)
+        if records is not None:
+            Qk = _backup(mdp, V).T
+            records.append({"iteration": k, "V": V.copy(), "policy": _greedy_rows(Qk), "residual": delta})
+        if callback is not None:
+            callback(k, V, delta)
+        if delta < thr:
+            break
+    name = "value-iteration" if variant == "jacobi" else "gauss-seidel-value-iteration"
+    return _finish(mdp, V, name, k, delta < thr, delta, t0, _policy_bound(mdp.gamma, delta), records)
+
+
+def _gauss_seidel_sweeper(mdp: FiniteMDP, blocks: int) -> Callable[[np.ndarray], float]:
+    """Build an in-place sweep over blocks of states (vectorized inside each block)."""
+    if int(blocks) < 1:
+        raise ConfigError(f"blocks must be a positive integer, got {blocks!r}.")
+    S, A = mdp.num_states, mdp.num_actions
+    order = distance_order(mdp)
+    order = order[~mdp.terminal[order]]
+    parts = [p for p in np.array_split(order, min(int(blocks), max(1, order.size))) if p.size]
+    P = mdp.P_stacked
+    plan = []
+    for idx in parts:
+        rows = (np.arange(A)[:, None] * S + idx[None, :]).ravel()
+        sub = P[rows]
+        plan.append((idx, sp.csr_matrix(sub) if sp.issparse(P) else np.asarray(sub), mdp.R_sa[:, idx]))
+    g = mdp.gamma
+
+    def sweep(V: np.ndarray) -> float:
+        delta = 0.0
+        for idx, sub, r in plan:
+            q = np.asarray(sub @ V).reshape(A, idx.size)
+            q *= g
+            q += r
+            new = q.max(axis=0)
+            d = np.max(np.abs(new - V[idx]))
+            if d > delta:
+                delta = float(d)
+            V[idx] = new
+        return delta
+
+    return sweep
+
+
+def _initial_proper_policy(mdp: FiniteMDP) -> np.ndarray:
+    """A policy that reaches a terminal state from every state that can (for gamma = 1).
+
+    Each state takes an action that moves, with positive probability, one step
+    closer (in breadth-first distance) to a terminal state.
+    """
+    S, A = mdp.num_states, mdp.num_actions
+    order = distance_order(mdp)
+    rank = np.empty(S, dtype=np.int64)
+    rank[order] = np.arange(S)
+    # Distance in BFS layers: recompute exactly.
+    G = mdp.transition_graph()
+    term = np.flatnonzero(mdp.terminal)
+    sink = sp.csr_matrix((np.ones(term.size), (term, np.zeros(term.size, int))), shape=(S, 1))
+    full = sp.bmat([[G, sink], [None, sp.csr_matrix((1, 1))]], format="csr")
+    dist = csgraph.shortest_path(full.T.tocsr(), unweighted=True, indices=S, directed=True)[:S]
+    best = np.full(S, np.inf)
+    policy = np.zeros(S, dtype=np.int64)
+    P = sp.csr_matrix(mdp.P_stacked)
+    for a in range(A):  # loop over actions only
+        Pa = P[a * S : (a + 1) * S]
+        # min distance among successors of (s, a), via a sparse row-wise min.
+        coo = Pa.tocoo()
+        m = coo.data > 0
+        dmin = np.full(S, np.inf)
+        np.minimum.at(dmin, coo.row[m], dist[coo.col[m]])
+        better = dmin < best
+        best[better] = dmin[better]
+        policy[better] = a
+    return policy
+
+
+def policy_iteration(
+    mdp: FiniteMDP,
+    max_iter: int = 10_000,
+    policy0: np.ndarray | None = None,
+    evaluation: str = "exact",
+    trace: bool = False,
+) -> SolveResult:
+    """Howard's policy iteration: exact evaluation, greedy improvement, until stable.
+
+    Args:
+        mdp: the model.
+        max_iter: most improvement steps.
+        policy0: the starting deterministic policy (by default greedy on the
+            immediate reward, or a proper policy when gamma = 1).
+        evaluation: ``"exact"`` (sparse linear solve) or ``"iterative"``.
+        trace: record each evaluation and improvement step.
+
+    Returns:
+        A :class:`SolveResult`; ``converged`` means the policy is optimal.
+
+    >>> from tdlab.mdp.examples import two_state_mdp
+    >>> policy_iteration(two_state_mdp()).policy
+    array([1, 0])
+    """
+    if int(max_iter) < 1:
+        raise ConfigError(f"max_iter must be a positive integer, got {max_iter!r}.")
+    t0 = time.perf_counter()
+    if policy0 is not None:
+        policy = mdp.as_stochastic(policy0).argmax(axis=1)
+    elif mdp.gamma == 1.0:
+        policy = _initial_proper_policy(mdp)
+    else:
+        policy = _greedy_rows(mdp.R_sa.T)
+    records: list[dict[str, Any]] | None = [] if trace else None
+    converged = False
+    k = 0
+    V = np.zeros(mdp.num_states)
+    delta = np.inf
+    for k in range(1, int(max_iter) + 1):
+        V_new = evaluate_policy(mdp, policy, method=evaluation).V
+        delta = float(np.max(np.abs(V_new - V))) if V.size else 0.0
+        V = V_new
+        Q = _backup(mdp, V).T
+        best = Q.max(axis=1)
+        current = Q[np.arange(mdp.num_states), policy]
+        # Switch only on a strict improvement, so ties never make PI cycle.
+        improve = current < best - TIE_RTOL * np.maximum(1.0, np.abs(best))
+        changed = int(improve.sum())
+        if records is not None:
+            records.append({"iteration": k, "phase": "evaluation", "V": V.copy(), "policy": policy.copy(), "residual": delta})
+        if changed == 0:
+            converged = True
+            break
+        policy = np.where(improve, _greedy_rows(Q), policy)
+        if records is not None:
+            records.append({"iteration": k, "phase": "improvement", "V": V.copy(), "policy": policy.copy(), "changed": changed})
+    bound = 0.0 if converged else None
+    return _finish(mdp, V, "policy-iteration", k, converged, delta, t0, bound, records)
+
+
+def modified_policy_iteration(
+    mdp: FiniteMDP,
+    tol: float = 1e-6,
+    m: int = 20,
+    max_iter: int = 100_000,
+    trace: bool = False,
+) -> SolveResult:
+    """Modified policy iteration: a greedy backup, then ``m`` evaluation sweeps of that policy.
+
+    ``m = 0`` is value iteration; ``m -> infinity`` is policy iteration. Stops
+    with value iteration's rule on the greedy backup's residual.
+
+    >>> from tdlab.mdp.examples import two_state_mdp
+    >>> modified_policy_iteration(two_state_mdp(), tol=1e-8).policy
+    array([1, 0])
+    """
+    _check_tol(tol, max_iter)
+    if int(m) < 0:
+        raise ConfigError(f"m (evaluation sweeps per step) must be >= 0, got {m!r}.")
+    t0 = time.perf_counter()
+    S, A = mdp.num_states, mdp.num_actions
+    g = mdp.gamma
+    thr = _vi_threshold(g, tol)
+    live = ~mdp.terminal
+    # Start below V* (B V0 >= V0) so the iterates increase monotonically (Puterman 6.5).
+    if g < 1.0 and mdp.R_sa.size:
+        V = np.full(S, float(mdp.R_sa[:, live].min(initial=0.0)) / (1.0 - g))
+    else:
+        V = np.zeros(S)
+    V[mdp.terminal] = 0.0
+    P = mdp.P_stacked
+    rows_base = np.arange(S)
+    records: list[dict[str, Any]] | None = [] if trace else None
+    delta = np.inf
+    k = 0
+    for k in range(1, int(max_iter) + 1):
+        Q = _backup(mdp, V)
+        policy = _greedy_rows(Q.T)
+        V_new = Q[policy, rows_base]
+        delta = float(np.max(np.abs(V_new - V))) if S else 0.0
+        V = V_new
+        if records is not None:
+            records.append({"iteration": k, "V": V.copy(), "policy": policy.copy(), "residual": delta})
+        if delta < thr:
+            break
+        if m:
+            rows = policy * S + rows_base
+            P_pi = P[rows]
+            r_pi = mdp.R_sa[policy, rows_base] * live
+            for _ in range(int(m)):
+                V = r_pi + g * live * np.asarray(P_pi @ V).ravel()
+    return _finish(mdp, V, "modified-policy-iteration", k, delta < thr, delta, t0, _policy_bound(g, delta), records, m=int(m))
+
+
+def backward_induction(mdp: FiniteMDP, horizon: int) -> FiniteHorizonResult:
+    """The optimum of the ``horizon``-step problem by backward induction.
+
+    ``V_t[H] = 0`` and ``V_t[t] = max_a r + gamma P V_t[t+1]``; the policy
+    depends on the time step (with few steps left, a risky shortcut may pay).
+
+    >>> from tdlab.mdp.examples import two_state_mdp
+    >>> res = backward_induction(two_state_mdp(), horizon=1)
+    >>> res.V, res.policy
+    (array([1., 2.]), array([1, 0]))
+    """
+    H = int(horizon)
+    if H < 1:
+        raise ConfigError(f"horizon must be a positive integer, got {horizon!r}.")
+    t0 = time.perf_counter()
+    S = mdp.num_states
+    V_t = np.zeros((H + 1, S))
+    policy_t = np.zeros((H, S), dtype=np.int64)
+    Q0 = np.zeros((mdp.num_actions, S))
+    for t in range(H - 1, -1, -1):  # loop over time steps, vectorized over states
+        Q = _backup(mdp, V_t[t + 1])
+        policy_t[t] = _greedy_rows(Q.T)
+        V_t[t] = Q.max(axis=0)
+        Q0 = Q
+    residual = float(np.max(np.abs(V_t[0] - V_t[1]))) if S else 0.0
+    return FiniteHorizonResult(
+        V=V_t[0].copy(),
+        Q=Q0.T.copy(),
+        policy=policy_t[0].copy(),
+        iterations=H,
+        converged=True,
+        residual=residual,
+        seconds=time.perf_counter() - t0,
+        method="backward-induction",
+        gamma=mdp.gamma,
+        bound=0.0,
+        horizon=H,
+        V_t=V_t,
+        policy_t=policy_t,
+    )
+
+
+# ---------------------------------------------------------------------- dispatch
+SOLVERS: dict[str, Callable[..., SolveResult]] = {
+    "value-iteration": value_iteration,
+    "gauss-seidel": lambda mdp, **kw: value_iteration(mdp, variant="gauss-seidel", **kw),
+    "policy-iteration": policy_iteration,
+    "modified-policy-iteration": modified_policy_iteration,
+}
+
+#: Keyword arguments each solver accepts through :func:`solve`.
+_SOLVER_KWARGS = {
+    "value-iteration": {"tol", "max_iter", "V0", "blocks", "trace", "callback"},
+    "gauss-seidel": {"tol", "max_iter", "V0", "blocks", "trace", "callback"},
+    "policy-iteration": {"max_iter", "policy0", "evaluation", "trace"},
+    "modified-policy-iteration": {"tol", "m", "max_iter", "trace"},
+}
+
+
+def solve(mdp: FiniteMDP, method: str = "value-iteration", horizon: int | None = None, **kwargs: Any) -> SolveResult:
+    """Solve ``mdp`` with the named method (or by backward induction with a horizon).
+
+    Args:
+        mdp: the model.
+        method: one of ``value-iteration``, ``gauss-seidel``, ``policy-iteration``,
+            ``modified-policy-iteration``.
+        horizon: if given, solve the finite-horizon problem instead.
+        **kwargs: passed to the solver; unknown ones raise ConfigError.
+    """
+    if horizon is not None:
+        return backward_induction(mdp, horizon)
+    if method not in SOLVERS:
+        raise UnknownNameError(
+            f"unknown DP method {method!r}; valid methods are {', '.join(SOLVERS)}.{suggest(method, SOLVERS)}"
+        )
+    extra = set(kwargs) - _SOLVER_KWARGS[method]
+    if extra:
+        raise ConfigError(
+            f"{method} does not take {', '.join(sorted(extra))}; it takes {', '.join(sorted(_SOLVER_KWARGS[method]))}."
+        )
+    return SOLVERS[method](mdp, **kwargs)
