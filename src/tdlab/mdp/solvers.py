@@ -282,8 +282,7 @@ def evaluate_policy(
     if method != "iterative":
         raise UnknownNameError(f"unknown evaluation method {method!r}; use 'exact' or 'iterative'.")
     _check_tol(tol, max_iter)
-    P_pi = mdp.policy_matrix(pi)
-    r_pi = np.einsum("sa,as->s", pi, mdp.R_sa)
+    P_pi, r_pi = _policy_rows(mdp, pi)
     live = (~mdp.terminal).astype(float)
     r_pi = r_pi * live
     g = mdp.gamma
@@ -304,26 +303,49 @@ def evaluate_policy(
     return _finish(mdp, V, "iterative-evaluation", k, converged, delta, t0, bound, None)
 
 
-def _exact_values(mdp: FiniteMDP, pi: np.ndarray) -> np.ndarray:
-    """Solve ``(I - gamma P_pi) V = r_pi`` on the non-terminal states."""
+def _policy_rows(mdp: FiniteMDP, pi: np.ndarray) -> tuple[Any, np.ndarray]:
+    """``(P_pi, r_pi)``; a deterministic policy just selects rows of the stacked P."""
     S = mdp.num_states
-    live = np.flatnonzero(~mdp.terminal)
+    ar = np.arange(S)
+    actions = pi.argmax(axis=1)
+    if np.all(pi[ar, actions] == 1.0):
+        P_pi = mdp.P_stacked[actions * S + ar]
+        return P_pi, mdp.R_sa[actions, ar]
+    return mdp.policy_matrix(pi), np.einsum("sa,as->s", pi, mdp.R_sa)
+
+
+def _exact_values(mdp: FiniteMDP, pi: np.ndarray, x0: np.ndarray | None = None) -> np.ndarray:
+    """Solve ``(I - gamma P_pi) V = r_pi`` on the non-terminal states.
+
+    Sparse models first try BiCGSTAB (warm-started from ``x0``), which needs a
+    handful of matrix-vector products when P mixes fast (random MDPs, where an
+    LU factorization fills in badly), and fall back to a sparse LU (SuperLU)
+    when it does not reach a residual of 1e-11 quickly (long corridors, mazes).
+    """
+    S = mdp.num_states
+    live = ~mdp.terminal
     V = np.zeros(S)
-    if live.size == 0:
+    if not live.any():
         return V
-    r_pi = np.einsum("sa,as->s", pi, mdp.R_sa)[live]
-    P_pi = mdp.policy_matrix(pi)
+    P_pi, r_pi = _policy_rows(mdp, pi)
     g = mdp.gamma
     if sp.issparse(P_pi):
-        M = sp.identity(live.size, format="csc") - g * sp.csr_matrix(P_pi)[live][:, live].tocsc()
-        with np.errstate(all="ignore"):
-            x = spla.spsolve(M.tocsc(), r_pi)
+        P_pi = sp.csr_matrix(P_pi)
+        if mdp.terminal.any():
+            idx = np.flatnonzero(live)
+            P_pi = P_pi[idx][:, idx]
+        M = (sp.identity(P_pi.shape[0], format="csr") - g * P_pi).tocsr()
+        b = r_pi[live]
+        x = _krylov(M, b, None if x0 is None else x0[live])
+        if x is None:
+            with np.errstate(all="ignore"):
+                x = spla.spsolve(M.tocsc(), b)
     else:
-        M = np.eye(live.size) - g * np.asarray(P_pi)[np.ix_(live, live)]
+        M = np.eye(int(live.sum())) - g * np.asarray(P_pi)[np.ix_(live, live)]
         try:
-            x = np.linalg.solve(M, r_pi)
+            x = np.linalg.solve(M, r_pi[live])
         except np.linalg.LinAlgError:
-            x = np.full(live.size, np.nan)
+            x = np.full(int(live.sum()), np.nan)
     if not np.all(np.isfinite(x)):
         raise MDPError(
             "policy evaluation is singular: under this policy some states never reach a "
@@ -331,6 +353,18 @@ def _exact_values(mdp: FiniteMDP, pi: np.ndarray) -> np.ndarray:
         )
     V[live] = x
     return V
+
+
+def _krylov(M: sp.csr_matrix, b: np.ndarray, x0: np.ndarray | None) -> np.ndarray | None:
+    """BiCGSTAB to a tight residual, or None if it does not get there in 200 steps."""
+    scale = max(1.0, float(np.max(np.abs(b))) if b.size else 1.0)
+    with np.errstate(all="ignore"):
+        x, info = spla.bicgstab(M, b, x0=x0, rtol=1e-14, atol=1e-12 * scale, maxiter=200)
+    if info != 0 or not np.all(np.isfinite(x)):
+        return None
+    if float(np.max(np.abs(M @ x - b))) > 1e-11 * scale:
+        return None
+    return x
 
 
 # ---------------------------------------------------------------------- control
@@ -473,8 +507,9 @@ def policy_iteration(
     Args:
         mdp: the model.
         max_iter: most improvement steps.
-        policy0: the starting deterministic policy (by default greedy on the
-            immediate reward, or a proper policy when gamma = 1).
+        policy0: the starting deterministic policy. By default, where the MDP
+            has terminal states, each state heads for the nearest one (a proper
+            policy, which gamma = 1 needs); otherwise greedy on the immediate reward.
         evaluation: ``"exact"`` (sparse linear solve) or ``"iterative"``.
         trace: record each evaluation and improvement step.
 
@@ -490,7 +525,9 @@ def policy_iteration(
     t0 = time.perf_counter()
     if policy0 is not None:
         policy = mdp.as_stochastic(policy0).argmax(axis=1)
-    elif mdp.gamma == 1.0:
+    elif mdp.terminal.any():
+        # Head for the nearest terminal state: a proper policy (needed at gamma 1)
+        # that saves many improvement steps on goal-reaching problems.
         policy = _initial_proper_policy(mdp)
     else:
         policy = _greedy_rows(mdp.R_sa.T)
@@ -500,7 +537,13 @@ def policy_iteration(
     V = np.zeros(mdp.num_states)
     delta = np.inf
     for k in range(1, int(max_iter) + 1):
-        V_new = evaluate_policy(mdp, policy, method=evaluation).V
+        if evaluation == "exact":
+            pi = mdp.as_stochastic(policy)
+            if mdp.gamma == 1.0:
+                mdp.check_terminates(pi)
+            V_new = _exact_values(mdp, pi, x0=V if k > 1 else None)
+        else:
+            V_new = evaluate_policy(mdp, policy, method=evaluation).V
         delta = float(np.max(np.abs(V_new - V))) if V.size else 0.0
         V = V_new
         Q = _backup(mdp, V).T

@@ -1,0 +1,37 @@
+# Two commands for a newcomer: `make demo` and `make test`. Each builds .venv from nothing.
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+PIP    := $(BIN)/python -m pip
+STAMP  := $(VENV)/.installed
+
+.PHONY: demo test test-fast lint bench clean venv
+
+$(STAMP): pyproject.toml constraints.txt
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(PIP) install --quiet --upgrade pip
+	$(PIP) install --quiet -c constraints.txt -e ".[dev]"
+	touch $(STAMP)
+
+venv: $(STAMP)
+
+demo: $(STAMP)  ## solve the 4x3 gridworld exactly, print values and policy, write a value map
+	$(BIN)/python -m tdlab.demo --out out/demo
+
+test: $(STAMP)  ## the whole suite, learning tests included (what CI runs)
+	$(BIN)/ruff check src tests benchmarks examples
+	$(BIN)/python -m pytest --slow -q
+
+test-fast: $(STAMP)  ## skip the tests marked slow
+	$(BIN)/python -m pytest -q
+
+lint: $(STAMP)
+	$(BIN)/ruff check src tests benchmarks examples
+	$(BIN)/ruff format --check src tests benchmarks examples
+
+bench: $(STAMP)
+	$(PIP) install --quiet -e ".[bench]"
+	$(BIN)/python benchmarks/dp.py
+
+clean:
+	rm -rf $(VENV) out .pytest_cache

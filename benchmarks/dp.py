@@ -1,0 +1,245 @@
+"""Dynamic-programming benchmark: tdlab's solvers vs plain numpy VI vs pymdptoolbox.
+
+Two models, gamma 0.99:
+
+* a slippery perfect maze of about 100,000 states (``tdlab/GridWorld-v0`` with
+  ``map="maze:447x447:0"``, slip 0.1, step -0.04, goal +1), built from the env;
+* a random sparse MDP with 20,000 states, 4 actions and 10 successors per
+  (state, action), built from arrays.
+
+Every contender is compared end to end (building the model, then solving) at
+equal accuracy: the sup-norm distance of its V to V* from a tight solve must be
+at most 1e-6. Stopping thresholds are not comparable across libraries
+(pymdptoolbox stops value iteration on a span rule), so pymdptoolbox's
+threshold is tightened until its V is within 1e-6, and the plain numpy VI is
+stopped by an oracle the moment it is within 1e-6 (a generous baseline).
+
+Run: ``python benchmarks/dp.py`` (``--quick`` for small models, ``--json``).
+pymdptoolbox runs in a subprocess with a time limit (``--toolbox-timeout``)
+since its constructor alone validates the model state by state.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import multiprocessing as mp
+import sys
+import time
+from typing import Any
+
+import numpy as np
+import scipy.sparse as sp
+
+ACCURACY = 1e-6
+GAMMA = 0.99
+
+
+# ---------------------------------------------------------------------- models
+def build_maze(side: int) -> tuple[Any, float]:
+    """Build the maze model from the env; returns (FiniteMDP, seconds)."""
+    import gymnasium as gym
+
+    import tdlab  # noqa: F401  (registers the envs)
+    from tdlab.mdp import from_env
+
+    t0 = time.perf_counter()
+    env = gym.make(
+        "tdlab/GridWorld-v0", map=f"maze:{side}x{side}:0", slip=0.1, step_reward=-0.04, goal_reward=1.0
+    )
+    mdp = from_env(env, gamma=GAMMA)
+    return mdp, time.perf_counter() - t0
+
+
+def random_arrays(S: int, A: int, k: int, seed: int = 0) -> tuple[list[sp.csr_matrix], np.ndarray]:
+    """P as A sparse (S, S) matrices with k successors per row, R ~ N(0, 1) of shape (A, S)."""
+    rng = np.random.default_rng(seed)
+    blocks = []
+    for _ in range(A):
+        # k distinct successors per row: a random offset pattern avoids a Python loop.
+        base = rng.integers(0, S, size=(S, 1))
+        offs = np.sort(rng.choice(S - 1, size=(S, k), replace=True), axis=1)
+        offs += np.arange(k)  # strictly increasing -> distinct
+        cols = (base + offs) % S
+        w = rng.random((S, k))
+        w /= w.sum(axis=1, keepdims=True)
+        rows = np.repeat(np.arange(S), k)
+        blocks.append(sp.csr_matrix((w.ravel(), (rows, cols.ravel())), shape=(S, S)))
+    return blocks, rng.normal(size=(A, S))
+
+
+def build_random(S: int, A: int, k: int) -> tuple[Any, float, tuple[list[sp.csr_matrix], np.ndarray]]:
+    from tdlab.mdp import FiniteMDP
+
+    arrays = random_arrays(S, A, k)
+    t0 = time.perf_counter()
+    mdp = FiniteMDP(arrays[0], arrays[1], GAMMA)
+    return mdp, time.perf_counter() - t0, arrays
+
+
+# ---------------------------------------------------------------------- contenders
+def plain_numpy_vi(P: list[sp.csr_matrix], R: np.ndarray, gamma: float, live: np.ndarray, v_star: np.ndarray) -> tuple[float, int]:
+    """Textbook vectorized VI: one sparse matvec per action per sweep, oracle-stopped."""
+    t0 = time.perf_counter()
+    A, S = R.shape
+    V = np.zeros(S)
+    Q = np.empty((A, S))
+    sweeps = 0
+    while np.max(np.abs(V - v_star)) > ACCURACY:
+        for a in range(A):
+            Q[a] = R[a] + gamma * (P[a] @ V)
+        V = Q.max(axis=0) * live
+        sweeps += 1
+    return time.perf_counter() - t0, sweeps
+
+
+def _toolbox_worker(P: list, R: np.ndarray, gamma: float, v_star: np.ndarray, out: Any) -> None:
+    import mdptoolbox.mdp
+
+    t0 = time.perf_counter()
+    vi = mdptoolbox.mdp.ValueIteration(P, R.T.copy(), gamma, epsilon=ACCURACY, max_iter=10**7)
+    build = time.perf_counter() - t0
+    out.put({"build_s": build})
+    eps = ACCURACY
+    for _ in range(8):
+        vi.V = np.zeros(len(v_star))
+        vi.iter = 0
+        vi.max_iter = 10**7
+        vi.thresh = eps * (1 - gamma) / gamma
+        t1 = time.perf_counter()
+        vi.run()
+        err = float(np.max(np.abs(np.asarray(vi.V) - v_star)))
+        out.put({"build_s": build, "solve_s": time.perf_counter() - t1, "sweeps": vi.iter, "error": err, "epsilon": eps})
+        if err <= ACCURACY:
+            return
+        eps /= 10
+
+
+def pymdptoolbox_vi(P: list, R: np.ndarray, gamma: float, v_star: np.ndarray, timeout: float) -> dict[str, Any]:
+    """pymdptoolbox's ValueIteration in a subprocess, threshold tightened to reach ACCURACY."""
+    try:
+        import mdptoolbox  # noqa: F401
+    except ImportError:
+        return {"skipped": "pymdptoolbox is not installed (pip install pymdptoolbox)"}
+    ctx = mp.get_context("fork")
+    q: Any = ctx.Queue()
+    proc = ctx.Process(target=_toolbox_worker, args=(P, R, gamma, v_star, q))
+    t0 = time.perf_counter()
+    proc.start()
+    last: dict[str, Any] = {}
+    while proc.is_alive() or not q.empty():
+        try:
+            last = q.get(timeout=0.5)
+        except Exception:  # queue.Empty
+            pass
+        if time.perf_counter() - t0 > timeout:
+            proc.kill()
+            proc.join()
+            last["timed_out_after_s"] = timeout
+            break
+        if "error" in last and last["error"] <= ACCURACY:
+            break
+    proc.join(timeout=5)
+    return last
+
+
+def tdlab_solvers(build_s: float, mdp: Any, v_star: np.ndarray) -> dict[str, dict[str, Any]]:
+    from tdlab.mdp import solve
+
+    out = {}
+    runs = {
+        "value-iteration": {"tol": 2 * ACCURACY},  # V within tol/2 of V*
+        "gauss-seidel": {"tol": 2 * ACCURACY},
+        "modified-policy-iteration": {"tol": 2 * ACCURACY},
+        "policy-iteration": {},
+    }
+    for method, kw in runs.items():
+        t0 = time.perf_counter()
+        res = solve(mdp, method, **kw)
+        solve_s = time.perf_counter() - t0
+        out[method] = {
+            "build_s": build_s,
+            "solve_s": solve_s,
+            "total_s": build_s + solve_s,
+            "iterations": res.iterations,
+            "error": float(np.max(np.abs(res.V - v_star))),
+        }
+    return out
+
+
+def memory_bytes(mdp: Any) -> int:
+    P = mdp.P_stacked
+    if sp.issparse(P):
+        return int(P.data.nbytes + P.indices.nbytes + P.indptr.nbytes)
+    return int(P.nbytes)
+
+
+def run_case(name: str, mdp: Any, build_s: float, arrays: tuple[list, np.ndarray], timeout: float) -> dict[str, Any]:
+    from tdlab.mdp import policy_iteration
+
+    print(f"\n== {name}: {mdp}", file=sys.stderr)
+    ref = policy_iteration(mdp)  # exact up to the linear solver
+    v_star = ref.V
+    P, R = arrays
+    live = (~mdp.terminal).astype(float)
+    rows = {"states": mdp.num_states, "nnz": mdp.nnz, "P_bytes": memory_bytes(mdp), "dense_bytes": 8 * mdp.num_actions * mdp.num_states**2}
+    rows["tdlab"] = tdlab_solvers(build_s, mdp, v_star)
+    plain_s, plain_sweeps = plain_numpy_vi(P, R, mdp.gamma, live, v_star)
+    rows["plain-numpy-vi"] = {"total_s": build_s + plain_s, "solve_s": plain_s, "sweeps": plain_sweeps}
+    rows["pymdptoolbox"] = pymdptoolbox_vi(P, R, mdp.gamma, v_star, timeout)
+    best = min(rows["tdlab"].items(), key=lambda kv: kv[1]["total_s"])
+    rows["best_tdlab"] = best[0]
+    rows["ratio_vs_plain"] = rows["plain-numpy-vi"]["total_s"] / best[1]["total_s"]
+    tb = rows["pymdptoolbox"]
+    if "solve_s" in tb and tb.get("error", 1.0) <= ACCURACY:
+        rows["ratio_vs_pymdptoolbox"] = (tb["build_s"] + tb["solve_s"]) / best[1]["total_s"]
+    elif "timed_out_after_s" in tb:
+        rows["ratio_vs_pymdptoolbox_at_least"] = tb["timed_out_after_s"] / best[1]["total_s"]
+    return rows
+
+
+def print_case(name: str, r: dict[str, Any]) -> None:
+    print(f"\n{name}: {r['states']:,} states, {r['nnz']:,} nonzeros, P uses {r['P_bytes'] / 2**20:.1f} MiB (dense would be {r['dense_bytes'] / 2**30:.1f} GiB)")
+    print(f"  {'contender':34s} {'build s':>8s} {'solve s':>8s} {'total s':>8s} {'iters':>7s} {'|V-V*|':>9s}")
+    for method, m in r["tdlab"].items():
+        print(f"  tdlab {method:28s} {m['build_s']:8.3f} {m['solve_s']:8.3f} {m['total_s']:8.3f} {m['iterations']:7d} {m['error']:9.1e}")
+    p = r["plain-numpy-vi"]
+    print(f"  {'plain numpy VI (oracle stop)':34s} {r['tdlab']['value-iteration']['build_s']:8.3f} {p['solve_s']:8.3f} {p['total_s']:8.3f} {p['sweeps']:7d} {'<=1e-06':>9s}")
+    tb = r["pymdptoolbox"]
+    if "skipped" in tb:
+        print(f"  pymdptoolbox: {tb['skipped']}")
+    elif "solve_s" in tb:
+        print(f"  {'pymdptoolbox ValueIteration':34s} {tb['build_s']:8.3f} {tb['solve_s']:8.3f} {tb['build_s'] + tb['solve_s']:8.3f} {tb['sweeps']:7d} {tb['error']:9.1e}  (epsilon {tb['epsilon']:g})")
+    if "timed_out_after_s" in tb:
+        built = f"constructor took {tb['build_s']:.1f} s" if "build_s" in tb else "constructor still running"
+        print(f"  pymdptoolbox ValueIteration: stopped after {tb['timed_out_after_s']:.0f} s ({built})")
+    print(f"  best tdlab ({r['best_tdlab']}) vs plain numpy VI: {r['ratio_vs_plain']:.1f}x")
+    if "ratio_vs_pymdptoolbox" in r:
+        print(f"  best tdlab vs pymdptoolbox: {r['ratio_vs_pymdptoolbox']:.0f}x")
+    if "ratio_vs_pymdptoolbox_at_least" in r:
+        print(f"  best tdlab vs pymdptoolbox: more than {r['ratio_vs_pymdptoolbox_at_least']:.0f}x")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="small models (a smoke run)")
+    ap.add_argument("--toolbox-timeout", type=float, default=600.0, help="seconds allowed to pymdptoolbox per model")
+    ap.add_argument("--json", action="store_true", help="print one JSON object instead of tables")
+    args = ap.parse_args(argv)
+    side, S_rand = (61, 2000) if args.quick else (447, 20_000)
+    results = {}
+    mdp, build_s = build_maze(side)
+    P = [sp.csr_matrix(mdp.P(a)) for a in range(mdp.num_actions)]
+    results["maze"] = run_case("maze", mdp, build_s, (P, mdp.R_sa), args.toolbox_timeout)
+    mdp, build_s, arrays = build_random(S_rand, 4, 10)
+    results["random"] = run_case("random", mdp, build_s, arrays, args.toolbox_timeout)
+    if args.json:
+        print(json.dumps(results))
+    else:
+        for name, r in results.items():
+            print_case(name, r)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
