@@ -6,13 +6,13 @@ from the very tables that :func:`tdlab.mdp.from_env` hands to the solvers.
 
 from __future__ import annotations
 
-from typing import Any, ClassVar
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from tdlab.mdp.finite import FiniteMDP, sample_transitions
+from tdlab.mdp.finite import FiniteMDP, sample_start, sample_transitions
 
 
 class FiniteEnv(gym.Env):
@@ -27,7 +27,7 @@ class FiniteEnv(gym.Env):
     ``info`` holds ``prob``, the model's probability of the sampled transition.
     """
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["ansi", "rgb_array"], "render_fps": 4}
+    metadata = {"render_modes": ["ansi", "rgb_array"], "render_fps": 4}  # noqa: RUF012
 
     #: Discount factor the textbook uses with this problem (``tdlab solve`` default).
     default_gamma: float = 0.9
@@ -50,19 +50,20 @@ class FiniteEnv(gym.Env):
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
-        self.s = int(self.np_random.choice(self.mdp.num_states, p=self.mdp.start))
+        self.s = int(sample_start(self.mdp, self.np_random)[0])
         self.last_action = None
         return self.s, {"prob": float(self.mdp.start[self.s])}
 
     def step(self, action: Any):
         a = int(action)
         if not self.action_space.contains(a):
-            raise ValueError(f"action must be an integer in [0, {self.mdp.num_actions - 1}], got {action!r}.")
+            raise ValueError(
+                f"action must be an integer in [0, {self.mdp.num_actions - 1}], got {action!r}."
+            )
         nxt, rew = sample_transitions(self.mdp, [self.s], [a], self.np_random)
-        s_prev, self.s = self.s, int(nxt[0])
+        self.s = int(nxt[0])
         self.last_action = a
-        P = self.mdp.P(a)
-        prob = float(P[s_prev, self.s])
+        prob = float(self.mdp.__dict__["_sampler_cache"].last_prob[0])
         terminated = bool(self.mdp.terminal[self.s])
         return self.s, float(rew[0]), terminated, False, {"prob": prob}
 
@@ -76,7 +77,11 @@ class FiniteEnv(gym.Env):
 
     def render_ansi(self) -> str:
         names = self.mdp.state_names
-        act = "" if self.last_action is None else f" (after {self.mdp.action_names[self.last_action]})"
+        act = (
+            ""
+            if self.last_action is None
+            else f" (after {self.mdp.action_names[self.last_action]})"
+        )
         return f"state {names[self.s]}{act}\n"
 
     def render_rgb(self) -> np.ndarray:

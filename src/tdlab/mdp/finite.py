@@ -119,7 +119,9 @@ class FiniteMDP:
             )
             stacked.sum_duplicates()
         else:
-            stacked = np.vstack([np.asarray(b.toarray() if sp.issparse(b) else b, float) for b in blocks])
+            stacked = np.vstack(
+                [np.asarray(b.toarray() if sp.issparse(b) else b, float) for b in blocks]
+            )
         self._P = stacked  # (A*S, S); row a*S + s is P(. | s, a)
 
         self.terminal = self._terminal_mask(terminal, S)
@@ -222,7 +224,12 @@ class FiniteMDP:
     def _transition_reward(self, R: ArrayLike) -> list[Any] | None:
         if isinstance(R, (list, tuple)) or (not sp.issparse(R) and np.ndim(R) == 3):
             blocks = _as_action_list(R, "R")
-            return [sp.csr_matrix(b, dtype=float) if sp.issparse(b) or self.sparse else np.asarray(b, float) for b in blocks]
+            return [
+                sp.csr_matrix(b, dtype=float)
+                if sp.issparse(b) or self.sparse
+                else np.asarray(b, float)
+                for b in blocks
+            ]
         return None
 
     def _start_distribution(self, start: ArrayLike | None) -> np.ndarray:
@@ -238,9 +245,13 @@ class FiniteMDP:
             out[int(d)] = 1.0
             return out
         if d.shape != (S,):
-            raise MDPError(f"start must be a state index or a distribution of shape ({S},), got shape {d.shape}.")
+            raise MDPError(
+                f"start must be a state index or a distribution of shape ({S},), got shape {d.shape}."
+            )
         if not np.all(np.isfinite(d)) or np.any(d < 0) or abs(d.sum() - 1.0) > ROW_SUM_ATOL:
-            raise MDPError("start must be a probability distribution over states (non-negative, summing to 1).")
+            raise MDPError(
+                "start must be a probability distribution over states (non-negative, summing to 1)."
+            )
         return d.copy()
 
     @staticmethod
@@ -284,9 +295,13 @@ class FiniteMDP:
         # Reverse reachability from a virtual sink fed by every terminal state.
         G = sp.csr_matrix(G, dtype=float)
         term = np.flatnonzero(self.terminal)
-        sink_col = sp.csr_matrix((np.ones(term.size), (term, np.zeros(term.size, int))), shape=(S, 1))
+        sink_col = sp.csr_matrix(
+            (np.ones(term.size), (term, np.zeros(term.size, int))), shape=(S, 1)
+        )
         full = sp.bmat([[G, sink_col], [None, sp.csr_matrix((1, 1))]], format="csr")
-        order = csgraph.breadth_first_order(full.T.tocsr(), S, directed=True, return_predecessors=False)
+        order = csgraph.breadth_first_order(
+            full.T.tocsr(), S, directed=True, return_predecessors=False
+        )
         reach = np.zeros(S + 1, dtype=bool)
         reach[order] = True
         return ~reach[:S]
@@ -354,17 +369,27 @@ class FiniteMDP:
                 pol = pol.astype(int)
             if pol.min() < 0 or pol.max() >= A:
                 s = int(np.flatnonzero((pol < 0) | (pol >= A))[0])
-                raise MDPError(f"the policy picks action {pol[s]} in state {s}; actions are 0..{A - 1}.")
+                raise MDPError(
+                    f"the policy picks action {pol[s]} in state {s}; actions are 0..{A - 1}."
+                )
             out = np.zeros((S, A))
             out[np.arange(S), pol] = 1.0
             return out
         if pol.shape != (S, A):
-            raise MDPError(f"a stochastic policy must have shape (S, A) = ({S}, {A}), got {pol.shape}.")
+            raise MDPError(
+                f"a stochastic policy must have shape (S, A) = ({S}, {A}), got {pol.shape}."
+            )
         pol = pol.astype(float)
-        bad = ~np.isfinite(pol).all(axis=1) | (pol < 0).any(axis=1) | (np.abs(pol.sum(axis=1) - 1) > 1e-8)
+        bad = (
+            ~np.isfinite(pol).all(axis=1)
+            | (pol < 0).any(axis=1)
+            | (np.abs(pol.sum(axis=1) - 1) > 1e-8)
+        )
         if bad.any():
             s = int(np.flatnonzero(bad)[0])
-            raise MDPError(f"the policy's row for state {s} is not a probability distribution over the {A} actions.")
+            raise MDPError(
+                f"the policy's row for state {s} is not a probability distribution over the {A} actions."
+            )
         return pol
 
     def reward_of(self, a: int, s: int, s_next: int) -> float:
@@ -402,11 +427,12 @@ class _Sampler:
     """
 
     def __init__(self, mdp: FiniteMDP) -> None:
-        csr = sp.csr_matrix(mdp.P_stacked, dtype=float)
+        csr = sp.csr_matrix(mdp.P_stacked, dtype=float, copy=True)  # never touch the model
         csr.sort_indices()
         csr.eliminate_zeros()
         self.indptr = csr.indptr
         self.indices = csr.indices
+        self.data = csr.data
         self.cum = np.cumsum(csr.data)
         S = mdp.num_states
         if mdp.R_full is None:
@@ -441,6 +467,7 @@ class _Sampler:
         pos = np.clip(pos, lo, hi - 1)
         nxt = self.indices[pos]
         rew = self.R_sa[a, s] if self.reward is None else self.reward[pos]
+        self.last_prob = self.data[pos]
         return nxt.astype(np.int64), np.asarray(rew, dtype=float)
 
 
@@ -465,3 +492,14 @@ def sample_transitions(
     s = np.asarray(s, dtype=np.int64)
     a = np.asarray(a, dtype=np.int64)
     return sampler.sample(s, a, rng.random(s.shape))
+
+
+def sample_start(mdp: FiniteMDP, rng: np.random.Generator, size: int | None = None) -> np.ndarray:
+    """Sample start states from ``mdp.start`` (one ``searchsorted``, cached cumulative sum)."""
+    cum = mdp.__dict__.get("_start_cum")
+    if cum is None:
+        cum = np.cumsum(mdp.start)
+        mdp.__dict__["_start_cum"] = cum
+    u = rng.random(1 if size is None else size) * cum[-1]
+    out = np.minimum(np.searchsorted(cum, u, side="right"), mdp.num_states - 1)
+    return out.astype(np.int64)

@@ -92,7 +92,11 @@ class SolveResult:
             "V": self.V.tolist(),
             "policy": self.policy.astype(int).tolist(),
             "Q": self.Q.tolist(),
-            **{k: v for k, v in self.extra.items() if isinstance(v, (int, float, str, bool, type(None)))},
+            **{
+                k: v
+                for k, v in self.extra.items()
+                if isinstance(v, (int, float, str, bool, type(None)))
+            },
         }
 
 
@@ -403,7 +407,9 @@ def value_iteration(
     """
     _check_tol(tol, max_iter)
     if variant not in ("jacobi", "gauss-seidel"):
-        raise UnknownNameError(f"unknown value-iteration variant {variant!r}; use 'jacobi' or 'gauss-seidel'.")
+        raise UnknownNameError(
+            f"unknown value-iteration variant {variant!r}; use 'jacobi' or 'gauss-seidel'."
+        )
     t0 = time.perf_counter()
     thr = _vi_threshold(mdp.gamma, tol)
     V = np.zeros(mdp.num_states) if V0 is None else _check_values(mdp, V0).copy()
@@ -422,13 +428,17 @@ def value_iteration(
             delta = sweep(V)
         if records is not None:
             Qk = _backup(mdp, V).T
-            records.append({"iteration": k, "V": V.copy(), "policy": _greedy_rows(Qk), "residual": delta})
+            records.append(
+                {"iteration": k, "V": V.copy(), "policy": _greedy_rows(Qk), "residual": delta}
+            )
         if callback is not None:
             callback(k, V, delta)
         if delta < thr:
             break
     name = "value-iteration" if variant == "jacobi" else "gauss-seidel-value-iteration"
-    return _finish(mdp, V, name, k, delta < thr, delta, t0, _policy_bound(mdp.gamma, delta), records)
+    return _finish(
+        mdp, V, name, k, delta < thr, delta, t0, _policy_bound(mdp.gamma, delta), records
+    )
 
 
 def _gauss_seidel_sweeper(mdp: FiniteMDP, blocks: int) -> Callable[[np.ndarray], float]:
@@ -444,7 +454,9 @@ def _gauss_seidel_sweeper(mdp: FiniteMDP, blocks: int) -> Callable[[np.ndarray],
     for idx in parts:
         rows = (np.arange(A)[:, None] * S + idx[None, :]).ravel()
         sub = P[rows]
-        plan.append((idx, sp.csr_matrix(sub) if sp.issparse(P) else np.asarray(sub), mdp.R_sa[:, idx]))
+        plan.append(
+            (idx, sp.csr_matrix(sub) if sp.issparse(P) else np.asarray(sub), mdp.R_sa[:, idx])
+        )
     g = mdp.gamma
 
     def sweep(V: np.ndarray) -> float:
@@ -553,13 +565,29 @@ def policy_iteration(
         improve = current < best - TIE_RTOL * np.maximum(1.0, np.abs(best))
         changed = int(improve.sum())
         if records is not None:
-            records.append({"iteration": k, "phase": "evaluation", "V": V.copy(), "policy": policy.copy(), "residual": delta})
+            records.append(
+                {
+                    "iteration": k,
+                    "phase": "evaluation",
+                    "V": V.copy(),
+                    "policy": policy.copy(),
+                    "residual": delta,
+                }
+            )
         if changed == 0:
             converged = True
             break
         policy = np.where(improve, _greedy_rows(Q), policy)
         if records is not None:
-            records.append({"iteration": k, "phase": "improvement", "V": V.copy(), "policy": policy.copy(), "changed": changed})
+            records.append(
+                {
+                    "iteration": k,
+                    "phase": "improvement",
+                    "V": V.copy(),
+                    "policy": policy.copy(),
+                    "changed": changed,
+                }
+            )
     bound = 0.0 if converged else None
     return _finish(mdp, V, "policy-iteration", k, converged, delta, t0, bound, records)
 
@@ -606,7 +634,9 @@ def modified_policy_iteration(
         delta = float(np.max(np.abs(V_new - V))) if S else 0.0
         V = V_new
         if records is not None:
-            records.append({"iteration": k, "V": V.copy(), "policy": policy.copy(), "residual": delta})
+            records.append(
+                {"iteration": k, "V": V.copy(), "policy": policy.copy(), "residual": delta}
+            )
         if delta < thr:
             break
         if m:
@@ -615,7 +645,18 @@ def modified_policy_iteration(
             r_pi = mdp.R_sa[policy, rows_base] * live
             for _ in range(int(m)):
                 V = r_pi + g * live * np.asarray(P_pi @ V).ravel()
-    return _finish(mdp, V, "modified-policy-iteration", k, delta < thr, delta, t0, _policy_bound(g, delta), records, m=int(m))
+    return _finish(
+        mdp,
+        V,
+        "modified-policy-iteration",
+        k,
+        delta < thr,
+        delta,
+        t0,
+        _policy_bound(g, delta),
+        records,
+        m=int(m),
+    )
 
 
 def backward_induction(mdp: FiniteMDP, horizon: int) -> FiniteHorizonResult:
@@ -677,7 +718,9 @@ _SOLVER_KWARGS = {
 }
 
 
-def solve(mdp: FiniteMDP, method: str = "value-iteration", horizon: int | None = None, **kwargs: Any) -> SolveResult:
+def solve(
+    mdp: FiniteMDP, method: str = "value-iteration", horizon: int | None = None, **kwargs: Any
+) -> SolveResult:
     """Solve ``mdp`` with the named method (or by backward induction with a horizon).
 
     Args:

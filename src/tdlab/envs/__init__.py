@@ -1,0 +1,120 @@
+"""Gymnasium environments of the textbooks; each finite env hands out its exact model.
+
+``import tdlab`` calls :func:`register_envs`, after which every id in
+:data:`TDLAB_ENV_IDS` works with ``gymnasium.make``:
+
+>>> import gymnasium as gym
+>>> import tdlab
+>>> env = gym.make("tdlab/CliffWalking-v0")
+>>> env.unwrapped.n_rows, env.unwrapped.n_cols
+(4, 12)
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from tdlab.envs.bandit import BanditEnv
+from tdlab.envs.base import FiniteEnv
+from tdlab.envs.gridworld import MAPS, GridWorldEnv, random_maze
+from tdlab.envs.thermostat import ThermostatEnv
+from tdlab.envs.toy import ChainEnv, RandomWalkEnv, ThreeStateEnv
+
+#: id -> (entry point, default kwargs, max_episode_steps, one-line description).
+_REGISTRY: dict[str, tuple[str, dict[str, Any], int | None, str]] = {
+    "tdlab/ThreeState-v0": (
+        "tdlab.envs.toy:ThreeStateEnv",
+        {},
+        None,
+        "The chapter's three-state MDP: from S2, Left gives +1, Right +10 (slip lands in S1).",
+    ),
+    "tdlab/Chain-v0": (
+        "tdlab.envs.toy:ChainEnv",
+        {},
+        None,
+        "1-D corridor: trap (-10) at cell 0, goal (+10) at the end, -1 per step, start next to the trap.",
+    ),
+    "tdlab/RandomWalk-v0": (
+        "tdlab.envs.toy:RandomWalkEnv",
+        {},
+        None,
+        "Sutton & Barto's random walk: n=5 states between two terminals, +1 on the right.",
+    ),
+    "tdlab/GridWorld-v0": (
+        "tdlab.envs.gridworld:GridWorldEnv",
+        {"map": "4x3"},
+        100,
+        "Russell & Norvig's 4x3 grid world: slip 0.1 each side, -0.04 per step, +1 goal, -1 hole.",
+    ),
+    "tdlab/Maze-v0": (
+        "tdlab.envs.gridworld:GridWorldEnv",
+        {"map": "maze5x5"},
+        200,
+        "A deterministic 5x5 maze from the top-left corner to the bottom-right goal.",
+    ),
+    "tdlab/WindyGridWorld-v0": (
+        "tdlab.envs.gridworld:GridWorldEnv",
+        {"map": "windy"},
+        None,
+        "Sutton & Barto's windy gridworld (Ex. 6.5): 7x10, upward wind, -1 per step.",
+    ),
+    "tdlab/CliffWalking-v0": (
+        "tdlab.envs.gridworld:GridWorldEnv",
+        {"map": "cliff"},
+        None,
+        "Sutton & Barto's cliff walking (Ex. 6.6): 4x12, -1 per step, the cliff costs -100 and resets.",
+    ),
+    "tdlab/Thermostat-v0": (
+        "tdlab.envs.thermostat:ThermostatEnv",
+        {},
+        None,
+        "Keep a room at 21 C for one day of 5-minute steps against a swinging outside temperature.",
+    ),
+    "tdlab/Bandit-v0": (
+        "tdlab.envs.bandit:BanditEnv",
+        {},
+        None,
+        "The 10-armed bandit testbed: q* ~ N(0, 1), rewards ~ N(q*(a), 1), no episodes.",
+    ),
+}
+
+#: Every environment id tdlab registers with Gymnasium.
+TDLAB_ENV_IDS: list[str] = list(_REGISTRY)
+
+#: One line per env id, for ``tdlab envs``.
+ENV_DESCRIPTIONS: dict[str, str] = {env_id: entry[3] for env_id, entry in _REGISTRY.items()}
+
+
+def register_envs() -> None:
+    """Register every id of :data:`TDLAB_ENV_IDS` with Gymnasium (idempotent).
+
+    Ids already in ``gymnasium.registry`` are left alone, so calling this twice,
+    or after someone registered an id of the same name, is harmless.
+    """
+    import gymnasium as gym
+
+    for env_id, (entry_point, kwargs, max_steps, _) in _REGISTRY.items():
+        if env_id in gym.registry:
+            continue
+        gym.register(
+            id=env_id,
+            entry_point=entry_point,
+            kwargs=dict(kwargs),
+            max_episode_steps=max_steps,
+        )
+
+
+__all__ = [
+    "ENV_DESCRIPTIONS",
+    "MAPS",
+    "TDLAB_ENV_IDS",
+    "BanditEnv",
+    "ChainEnv",
+    "FiniteEnv",
+    "GridWorldEnv",
+    "RandomWalkEnv",
+    "ThermostatEnv",
+    "ThreeStateEnv",
+    "random_maze",
+    "register_envs",
+]
