@@ -89,6 +89,7 @@ class SolveResult:
             "residual": float(self.residual),
             "bound": None if self.bound is None else float(self.bound),
             "seconds": float(self.seconds),
+            **({"horizon": int(self.horizon)} if hasattr(self, "horizon") else {}),
             "V": self.V.tolist(),
             "policy": self.policy.astype(int).tolist(),
             "Q": self.Q.tolist(),
@@ -296,7 +297,7 @@ def evaluate_policy(
     V[mdp.terminal] = 0.0
     delta = np.inf
     k = 0
-    for k in range(1, int(max_iter) + 1):
+    for k in range(1, int(max_iter) + 1):  # noqa: B007 (k is reported after the loop)
         V_new = r_pi + g * live * np.asarray(P_pi @ V).ravel()
         delta = float(np.max(np.abs(V_new - V))) if V.size else 0.0
         V = V_new
@@ -556,10 +557,11 @@ def policy_iteration(
             V_new = _exact_values(mdp, pi, x0=V if k > 1 else None)
         else:
             V_new = evaluate_policy(mdp, policy, method=evaluation).V
-        delta = float(np.max(np.abs(V_new - V))) if V.size else 0.0
         V = V_new
         Q = _backup(mdp, V).T
         best = Q.max(axis=1)
+        # The Bellman residual ||BV - V||: 0 (up to the linear solve) once optimal.
+        delta = float(np.max(np.abs(best - V))) if V.size else 0.0
         current = Q[np.arange(mdp.num_states), policy]
         # Switch only on a strict improvement, so ties never make PI cycle.
         improve = current < best - TIE_RTOL * np.maximum(1.0, np.abs(best))
@@ -612,7 +614,7 @@ def modified_policy_iteration(
     if int(m) < 0:
         raise ConfigError(f"m (evaluation sweeps per step) must be >= 0, got {m!r}.")
     t0 = time.perf_counter()
-    S, A = mdp.num_states, mdp.num_actions
+    S = mdp.num_states
     g = mdp.gamma
     thr = _vi_threshold(g, tol)
     live = ~mdp.terminal
