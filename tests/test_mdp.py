@@ -47,7 +47,9 @@ def random_mdp(S: int, A: int, k: int, seed: int, gamma: float = 0.95) -> Finite
         cols = np.stack([rng.choice(S, size=k, replace=False) for _ in range(S)])
         w = rng.random((S, k))
         w /= w.sum(axis=1, keepdims=True)
-        blocks.append(sp.csr_matrix((w.ravel(), (np.repeat(np.arange(S), k), cols.ravel())), shape=(S, S)))
+        blocks.append(
+            sp.csr_matrix((w.ravel(), (np.repeat(np.arange(S), k), cols.ravel())), shape=(S, S))
+        )
     return FiniteMDP(blocks, rng.normal(size=(A, S)), gamma)
 
 
@@ -62,7 +64,9 @@ def test_two_state_by_hand():
     # Always Switch: V0 = 1 + 0.9 V1, V1 = 0.9 V0.
     ev = evaluate_policy(mdp, np.array([1, 1]))
     np.testing.assert_allclose(ev.V, [1 / 0.19, 0.9 / 0.19], atol=1e-12)
-    np.testing.assert_allclose(q_from_v(mdp, np.array([19.0, 20.0])), [[17.1, 19.0], [20.0, 17.1]], atol=1e-12)
+    np.testing.assert_allclose(
+        q_from_v(mdp, np.array([19.0, 20.0])), [[17.1, 19.0], [20.0, 17.1]], atol=1e-12
+    )
 
 
 @pytest.mark.parametrize(("slip", "expected"), [(0.0, 10.0), (0.2, 8.2)])
@@ -149,7 +153,9 @@ def test_value_iteration_bound_is_honest_at_loose_tolerance():
 @pytest.mark.parametrize("env_id", ["FrozenLake-v1", "FrozenLake8x8-v1", "CliffWalking-v1"])
 def test_gymnasium_toy_text_models_solved_by_every_method(env_id):
     mdp = from_env(gym.make(env_id), gamma=0.99 if "Frozen" in env_id else 1.0)
-    results = [solve(mdp, m) if m == "policy-iteration" else solve(mdp, m, tol=1e-10) for m in METHODS]
+    results = [
+        solve(mdp, m) if m == "policy-iteration" else solve(mdp, m, tol=1e-10) for m in METHODS
+    ]
     for res in results:
         np.testing.assert_allclose(res.V, results[2].V, atol=1e-8)
 
@@ -176,7 +182,9 @@ def test_sparse_and_dense_inputs_agree():
     mdp_sparse = random_mdp(40, 2, 3, seed=5)
     dense = FiniteMDP(mdp_sparse.dense_P(), mdp_sparse.R_sa, mdp_sparse.gamma)
     assert not dense.sparse and mdp_sparse.sparse
-    np.testing.assert_allclose(policy_iteration(dense).V, policy_iteration(mdp_sparse).V, atol=1e-10)
+    np.testing.assert_allclose(
+        policy_iteration(dense).V, policy_iteration(mdp_sparse).V, atol=1e-10
+    )
 
 
 def test_transition_rewards_are_averaged_into_expected_rewards():
@@ -305,7 +313,9 @@ def test_bad_policies():
 
 def test_solver_argument_errors():
     mdp = two_state_mdp()
-    with pytest.raises(UnknownNameError, match=r"unknown DP method 'value-iter'.*Did you mean 'value-iteration'"):
+    with pytest.raises(
+        UnknownNameError, match=r"unknown DP method 'value-iter'.*Did you mean 'value-iteration'"
+    ):
         solve(mdp, "value-iter")
     with pytest.raises(ConfigError, match=r"tol must be a positive number"):
         value_iteration(mdp, tol=0)

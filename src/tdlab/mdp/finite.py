@@ -95,7 +95,10 @@ class FiniteMDP:
         start: ArrayLike | None = None,
         state_names: Sequence[str] | None = None,
         action_names: Sequence[str] | None = None,
+        reward_std: ArrayLike | None = None,
     ) -> None:
+        # reward_std: optional (A, S) standard deviation of Gaussian noise the
+        # sampler adds to rewards (their expectation, all DP sees, is unchanged).
         blocks = _as_action_list(P, "P")
         A = len(blocks)
         if A == 0:
@@ -133,6 +136,7 @@ class FiniteMDP:
         if not np.isfinite(self.gamma) or not 0.0 <= self.gamma <= 1.0:
             raise MDPError(f"gamma must be a number in [0, 1], got {gamma!r}.")
 
+        self.reward_std = self._reward_std(reward_std)
         self.start = self._start_distribution(start)
         self.state_names = self._names(state_names, S, "state_names", "s")
         self.action_names = self._names(action_names, A, "action_names", "a")
@@ -231,6 +235,14 @@ class FiniteMDP:
                 for b in blocks
             ]
         return None
+
+    def _reward_std(self, std: ArrayLike | None) -> np.ndarray | None:
+        if std is None:
+            return None
+        arr = np.broadcast_to(np.asarray(std, dtype=float), (self.num_actions, self.num_states)).copy()
+        if not np.all(np.isfinite(arr)) or np.any(arr < 0):
+            raise MDPError("reward_std must hold finite, non-negative standard deviations of shape (A, S).")
+        return arr
 
     def _start_distribution(self, start: ArrayLike | None) -> np.ndarray:
         S = self.num_states
@@ -491,7 +503,10 @@ def sample_transitions(
         mdp.__dict__["_sampler_cache"] = sampler
     s = np.asarray(s, dtype=np.int64)
     a = np.asarray(a, dtype=np.int64)
-    return sampler.sample(s, a, rng.random(s.shape))
+    nxt, rew = sampler.sample(s, a, rng.random(s.shape))
+    if mdp.reward_std is not None:
+        rew = rew + mdp.reward_std[a, s] * rng.standard_normal(s.shape)
+    return nxt, rew
 
 
 def sample_start(mdp: FiniteMDP, rng: np.random.Generator, size: int | None = None) -> np.ndarray:

@@ -372,6 +372,51 @@ def _krylov(M: sp.csr_matrix, b: np.ndarray, x0: np.ndarray | None) -> np.ndarra
     return x
 
 
+def start_value(mdp: FiniteMDP, policy: np.ndarray) -> float:
+    """Expected return of ``policy`` from the start distribution, exactly.
+
+    Only the states the policy can reach from the start matter, so a policy
+    that is improper somewhere unreachable still gets its true value. With
+    gamma = 1, a policy that can loop for ever from the start is worth -inf
+    when it collects negative rewards (the usual cost-per-step problems) and
+    raises otherwise.
+    """
+    pi = mdp.as_stochastic(policy)
+    P_pi, r_pi = _policy_rows(mdp, pi)
+    G = sp.csr_matrix(P_pi)
+    G = sp.diags((~mdp.terminal).astype(float)) @ G
+    S = mdp.num_states
+    src = np.flatnonzero(mdp.start > 0)
+    sink = sp.csr_matrix((np.ones(src.size), (np.zeros(src.size, int), src)), shape=(1, S))
+    full = sp.bmat([[sp.csr_matrix((1, 1)), sink], [None, G]], format="csr")
+    order = csgraph.breadth_first_order(full, 0, directed=True, return_predecessors=False)
+    reach = np.zeros(S, dtype=bool)
+    reach[order[order > 0] - 1] = True
+    sub_terminal = mdp.terminal[reach]
+    idx = np.flatnonzero(reach)
+    if mdp.gamma == 1.0:
+        # Can every reachable state reach a terminal state under the policy?
+        Gr = G[idx][:, idx]
+        term = np.flatnonzero(sub_terminal)
+        n = idx.size
+        col = sp.csr_matrix((np.ones(term.size), (term, np.zeros(term.size, int))), shape=(n, 1))
+        aug = sp.bmat([[Gr, col], [None, sp.csr_matrix((1, 1))]], format="csr")
+        back = csgraph.breadth_first_order(aug.T.tocsr(), n, directed=True, return_predecessors=False)
+        ok = np.zeros(n + 1, dtype=bool)
+        ok[back] = True
+        if not ok[:n].all():
+            stuck = ~ok[:n]
+            if np.all(r_pi[idx][stuck] <= 0) and np.any(r_pi[idx][stuck] < 0):
+                return -np.inf
+            raise MDPError("at gamma = 1 this policy can loop for ever from the start without a cost per step; its value is undefined.")
+    live = idx[~sub_terminal]
+    V = np.zeros(S)
+    if live.size:
+        M = sp.identity(live.size, format="csc") - mdp.gamma * sp.csr_matrix(P_pi)[live][:, live].tocsc()
+        V[live] = np.atleast_1d(spla.spsolve(M, r_pi[live]))
+    return float(mdp.start @ V)
+
+
 # ---------------------------------------------------------------------- control
 def value_iteration(
     mdp: FiniteMDP,

@@ -1,0 +1,106 @@
+"""The algorithm registry and :func:`make_agent`, the one way to build any learner.
+
+Algorithms are listed by kebab-case name with the module that implements them;
+modules are imported only when an agent is made, so ``import tdlab`` stays light.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib
+from dataclasses import dataclass
+from typing import Any
+
+from tdlab.errors import ConfigError, UnknownNameError, suggest
+
+
+@dataclass(frozen=True)
+class AlgoInfo:
+    """Where an algorithm lives and what it is."""
+
+    name: str
+    family: str  # "prediction", "control", "bandit", "dp", "deep"
+    module: str
+    builder: str
+    summary: str
+
+
+ALGORITHMS: dict[str, AlgoInfo] = {}
+
+
+def register(name: str, family: str, module: str, builder: str, summary: str) -> None:
+    ALGORITHMS[name] = AlgoInfo(name, family, module, builder, summary)
+
+
+# Tabular control (tdlab.tabular) --------------------------------------------------
+for _name, _summary in [
+    ("sarsa", "on-policy one-step TD control (S&B 6.4)"),
+    ("expected-sarsa", "one-step TD control on the expected next value (S&B 6.6)"),
+    ("q-learning", "off-policy one-step TD control (Watkins 1989; S&B 6.5)"),
+    ("double-q", "Double Q-learning without maximization bias (van Hasselt 2010; S&B 6.7)"),
+]:
+    register(_name, "control", "tdlab.tabular.td_control", "build", _summary)
+
+
+def algorithm_info(name: str) -> AlgoInfo:
+    """Look up an algorithm, or raise naming the valid ones and the closest match."""
+    if name not in ALGORITHMS:
+        raise UnknownNameError(
+            f"unknown algorithm {name!r}; known algorithms are {', '.join(sorted(ALGORITHMS))}.{suggest(name, ALGORITHMS)}"
+        )
+    return ALGORITHMS[name]
+
+
+def config_class(name: str) -> type:
+    """The config dataclass of an algorithm (its fields are the hyperparameters)."""
+    info = algorithm_info(name)
+    mod = importlib.import_module(info.module)
+    return mod.config_class(name)
+
+
+def make_config(name: str, **hyperparameters: Any) -> Any:
+    """Build and validate the config of ``name``; unknown keys raise with the valid ones."""
+    cls = config_class(name)
+    fields = {f.name for f in dataclasses.fields(cls)}
+    unknown = sorted(set(hyperparameters) - fields)
+    if unknown:
+        raise ConfigError(
+            f"{name} has no hyperparameter {unknown[0]!r}; its hyperparameters are {', '.join(sorted(fields))}.{suggest(unknown[0], fields)}"
+        )
+    return cls(**hyperparameters)
+
+
+def make_agent(
+    algo: str,
+    env: Any,
+    runs: int = 1,
+    seed: int = 0,
+    batched: bool | None = None,
+    **hyperparameters: Any,
+) -> Any:
+    """Build a learner for ``env`` (a Gymnasium env or an env id).
+
+    Args:
+        algo: the algorithm's kebab-case name (``tdlab.ALGORITHMS`` lists them).
+        env: a Gymnasium env, or an id for ``gymnasium.make``.
+        runs: independent runs learned at once (tabular and bandit agents).
+        seed: the experiment's seed; run seeds are derived from it.
+        batched: force or forbid the vectorized model sampler (None: use it when the env has a model).
+        **hyperparameters: fields of the algorithm's config dataclass.
+
+    >>> import tdlab
+    >>> agent = tdlab.make_agent("q-learning", "tdlab/Chain-v0", alpha=0.5, seed=1)
+    >>> _ = agent.learn(episodes=100)
+    >>> agent.greedy_policy()[0, 1:-1].tolist()  # Right (1) in every non-terminal cell
+    [1, 1, 1, 1]
+    """
+    info = algorithm_info(algo)
+    if isinstance(env, str):
+        import gymnasium as gym
+
+        import tdlab.envs  # noqa: F401  (registers tdlab's ids)
+
+        env = gym.make(env)
+    config = make_config(algo, **hyperparameters)
+    mod = importlib.import_module(info.module)
+    return getattr(mod, info.builder)(algo, env, config, runs=runs, seed=seed, batched=batched)

@@ -1,0 +1,12 @@
+"""Tabular learning: Monte Carlo, TD, SARSA, Q-learning and friends, batched over runs."""
+
+from tdlab.tabular.core import (
+    EpisodeLog,
+    GymBatch,
+    ModelBatch,
+    TabularAgent,
+    TabularConfig,
+    make_batch,
+)
+
+__all__ = ["EpisodeLog", "GymBatch", "ModelBatch", "TabularAgent", "TabularConfig", "make_batch"]

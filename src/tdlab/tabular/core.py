@@ -1,0 +1,635 @@
+"""The machinery every tabular learner shares: batched envs, the step loop, logs, state.
+
+A tabular learner runs ``R`` independent runs at once. Its tables carry a
+leading run axis (``Q`` has shape ``(R, S, A)``) and every update is one numpy
+expression over the runs, so a 2,000-run textbook experiment costs about as
+many Python steps as a single run.
+
+Two env batches feed it the same way (``reset(idx)``, ``step(actions)``):
+
+* :class:`ModelBatch` samples all ``R`` copies from the env's exact
+  :class:`~tdlab.mdp.FiniteMDP` with one vectorized draw per step (used
+  whenever the env publishes its model);
+* :class:`GymBatch` steps ``R`` ordinary Gymnasium envs one after another
+  (any env with a ``Discrete`` observation space).
+
+Both honour the env's ``TimeLimit``: hitting it sets ``truncated`` (the learner
+bootstraps), reaching a terminal state sets ``terminated`` (it does not).
+
+An algorithm plugs into :class:`TabularAgent` through three hooks:
+
+* ``start(idx, s) -> a``: first actions of new episodes of runs ``idx``;
+* ``step(s, a, r, s2, terminated, truncated, active) -> a2``: learn from one
+  transition of every run (only where ``active``) and return the next actions;
+* ``end(idx)``: episodes of runs ``idx`` just ended (Monte Carlo updates, trace resets).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from collections.abc import Callable
+from typing import Any, Protocol
+
+import numpy as np
+
+from tdlab.errors import ConfigError
+from tdlab.mdp.finite import FiniteMDP, sample_start, sample_transitions
+
+
+# ---------------------------------------------------------------------- env batches
+def env_default_gamma(env: Any) -> float | None:
+    """The textbook gamma an env declares, if any."""
+    g = getattr(getattr(env, "unwrapped", env), "default_gamma", None)
+    return None if g is None else float(g)
+
+
+def time_limit(env: Any) -> int | None:
+    """``max_episode_steps`` of the env's spec (Gymnasium's TimeLimit), if any."""
+    spec = getattr(env, "spec", None)
+    steps = getattr(spec, "max_episode_steps", None)
+    return None if steps is None else int(steps)
+
+
+def env_name(env: Any) -> str:
+    spec = getattr(env, "spec", None)
+    return getattr(spec, "id", None) or type(getattr(env, "unwrapped", env)).__name__
+
+
+class ModelBatch:
+    """``R`` copies of a finite MDP, stepped together by one vectorized sampler.
+
+    Args:
+        mdp: the exact model.
+        runs: number of copies ``R``.
+        rng: source of all randomness of the batch.
+        max_steps: episode length at which episodes are truncated (a TimeLimit).
+    """
+
+    def __init__(
+        self, mdp: FiniteMDP, runs: int, rng: np.random.Generator, max_steps: int | None = None
+    ) -> None:
+        self.mdp = mdp
+        self.runs = runs
+        self.rng = rng
+        self.max_steps = max_steps
+        self.num_states = mdp.num_states
+        self.num_actions = mdp.num_actions
+        self.s = np.zeros(runs, dtype=np.int64)
+        self.t = np.zeros(runs, dtype=np.int64)
+
+    def reset(self, idx: np.ndarray, states: np.ndarray | None = None) -> np.ndarray:
+        """Start new episodes for runs ``idx`` (optionally in given states); returns their states."""
+        idx = np.asarray(idx, dtype=np.int64)
+        if states is None:
+            states = sample_start(self.mdp, self.rng, idx.size)
+        self.s[idx] = states
+        self.t[idx] = 0
+        return self.s[idx].copy()
+
+    def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        s2, r = sample_transitions(self.mdp, self.s, actions, self.rng)
+        self.s = s2
+        self.t += 1
+        terminated = self.mdp.terminal[s2]
+        truncated = (
+            ~terminated & (self.t >= self.max_steps)
+            if self.max_steps
+            else np.zeros(self.runs, bool)
+        )
+        return s2.copy(), r, terminated, truncated
+
+    @property
+    def can_choose_start(self) -> bool:
+        return True
+
+    def state_dict(self) -> dict[str, Any]:
+        return {"s": self.s.copy(), "t": self.t.copy(), "rng": self.rng.bit_generator.state}
+
+    def load_state_dict(self, d: dict[str, Any]) -> None:
+        self.s = np.asarray(d["s"], dtype=np.int64).copy()
+        self.t = np.asarray(d["t"], dtype=np.int64).copy()
+        self.rng.bit_generator.state = d["rng"]
+
+
+class GymBatch:
+    """``R`` Gymnasium envs with Discrete observations, stepped one after another.
+
+    Each env is seeded once from the run's seed and then reset without a seed,
+    so every run is an ordinary Gymnasium run.
+    """
+
+    def __init__(self, make_env: Callable[[], Any], runs: int, seeds: list[int]) -> None:
+        from gymnasium import spaces
+
+        self.envs = [make_env() for _ in range(runs)]
+        env = self.envs[0]
+        if not isinstance(env.observation_space, spaces.Discrete):
+            raise ConfigError(
+                f"tabular methods need a Discrete observation space; {env_name(env)} has "
+                f"{env.observation_space}. Use a deep agent (dqn, ppo) or discretize the observations."
+            )
+        if not isinstance(env.action_space, spaces.Discrete):
+            raise ConfigError(
+                f"tabular methods need a Discrete action space; {env_name(env)} has {env.action_space}."
+            )
+        self.runs = runs
+        self.num_states = int(env.observation_space.n)
+        self.num_actions = int(env.action_space.n)
+        self.seeds = list(seeds)
+        self.seeded = np.zeros(runs, dtype=bool)
+        self.s = np.zeros(runs, dtype=np.int64)
+
+    def reset(self, idx: np.ndarray, states: np.ndarray | None = None) -> np.ndarray:
+        if states is not None:
+            raise ConfigError(
+                "exploring starts need the env's exact model; this env does not publish one."
+            )
+        out = []
+        for i in np.asarray(idx, dtype=np.int64):
+            seed = None if self.seeded[i] else int(self.seeds[i])
+            obs, _ = self.envs[i].reset(seed=seed)
+            self.seeded[i] = True
+            self.s[i] = int(obs)
+            out.append(int(obs))
+        return np.asarray(out, dtype=np.int64)
+
+    def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        R = self.runs
+        s2 = np.empty(R, dtype=np.int64)
+        r = np.empty(R)
+        term = np.empty(R, dtype=bool)
+        trunc = np.empty(R, dtype=bool)
+        for i, env in enumerate(self.envs):
+            obs, rew, te, tr, _ = env.step(int(actions[i]))
+            s2[i], r[i], term[i], trunc[i] = (
+                int(obs),
+                float(rew),
+                bool(te),
+                bool(tr) and not bool(te),
+            )
+        self.s = s2.copy()
+        return s2, r, term, trunc
+
+    @property
+    def can_choose_start(self) -> bool:
+        return False
+
+    def state_dict(self) -> dict[str, Any]:
+        envs = []
+        for env in self.envs:
+            base = env.unwrapped
+            if not hasattr(base, "s"):
+                raise ConfigError(
+                    f"{env_name(env)} keeps state tdlab cannot save, so a run on it cannot be checkpointed mid-episode."
+                )
+            envs.append(
+                {
+                    "s": int(base.s),
+                    "rng": base.np_random.bit_generator.state,
+                    "elapsed": _elapsed(env),
+                }
+            )
+        return {"s": self.s.copy(), "seeded": self.seeded.copy(), "envs": envs}
+
+    def load_state_dict(self, d: dict[str, Any]) -> None:
+        self.s = np.asarray(d["s"], dtype=np.int64).copy()
+        self.seeded = np.asarray(d["seeded"], dtype=bool).copy()
+        for env, e in zip(self.envs, d["envs"], strict=True):
+            env.reset(seed=0)  # make the env usable, then overwrite its state
+            env.unwrapped.s = int(e["s"])
+            env.unwrapped.np_random.bit_generator.state = e["rng"]
+            _set_elapsed(env, e["elapsed"])
+
+
+def _elapsed(env: Any) -> int | None:
+    while hasattr(env, "env"):
+        if hasattr(env, "_elapsed_steps"):
+            return int(env._elapsed_steps)
+        env = env.env
+    return None
+
+
+def _set_elapsed(env: Any, value: int | None) -> None:
+    while hasattr(env, "env"):
+        if hasattr(env, "_elapsed_steps") and value is not None:
+            env._elapsed_steps = value
+            return
+        env = env.env
+
+
+class EnvBatch(Protocol):
+    runs: int
+    num_states: int
+    num_actions: int
+
+    def reset(self, idx: np.ndarray, states: np.ndarray | None = None) -> np.ndarray: ...
+    def step(
+        self, actions: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]: ...
+    def state_dict(self) -> dict[str, Any]: ...
+    def load_state_dict(self, d: dict[str, Any]) -> None: ...
+
+
+def make_batch(
+    env: Any, runs: int, seed: int, batched: bool | None = None
+) -> tuple[EnvBatch, FiniteMDP | None]:
+    """The fastest batch for ``env``: the model sampler when it has a model, else Gymnasium.
+
+    Args:
+        env: a Gymnasium env (its spec is used to make more copies on the Gymnasium path).
+        runs: number of runs ``R``.
+        seed: the experiment's seed; run seeds are derived with ``np.random.SeedSequence``.
+        batched: force (True) or forbid (False) the model sampler; None picks.
+
+    Returns:
+        ``(batch, mdp)`` where ``mdp`` is the exact model or None.
+    """
+    from tdlab.errors import MDPError
+    from tdlab.mdp import from_env
+
+    mdp = None
+    try:
+        mdp = from_env(env, gamma=env_default_gamma(env) or 0.99)
+    except MDPError:
+        if batched:
+            raise
+    ss = np.random.SeedSequence(seed)
+    if mdp is not None and batched is not False:
+        return ModelBatch(mdp, runs, np.random.default_rng(ss.spawn(1)[0]), time_limit(env)), mdp
+    seeds = [int(s.generate_state(1)[0]) for s in ss.spawn(runs)]
+    spec = getattr(env, "spec", None)
+    if spec is None:
+        if runs != 1:
+            raise ConfigError(
+                "several runs on an env without a Gymnasium spec need an env id; pass an id or use runs=1."
+            )
+        return GymBatch(lambda: env, 1, seeds), mdp
+    import gymnasium as gym
+
+    return GymBatch(lambda: gym.make(spec), runs, seeds), mdp
+
+
+# ---------------------------------------------------------------------- episode log
+class EpisodeLog:
+    """Finished episodes, appended in bulk: run, episode, step, return, length, wall_s."""
+
+    FIELDS = ("run", "episode", "step", "return", "length", "wall_s")
+
+    def __init__(self) -> None:
+        self._chunks: list[np.ndarray] = []
+        self.count = 0
+
+    def append(self, rows: np.ndarray) -> None:
+        if rows.size:
+            self._chunks.append(rows)
+            self.count += rows.shape[0]
+
+    def array(self) -> np.ndarray:
+        """All rows, shape ``(n, 6)``, in the order the episodes finished."""
+        if not self._chunks:
+            return np.zeros((0, len(self.FIELDS)))
+        if len(self._chunks) > 1:
+            self._chunks = [np.concatenate(self._chunks)]
+        return self._chunks[0]
+
+    def returns(self, runs: int) -> list[np.ndarray]:
+        """Per run, the returns of its episodes in order."""
+        a = self.array()
+        return [a[a[:, 0] == r, 3] for r in range(runs)]
+
+    def returns_matrix(self, runs: int, episodes: int) -> np.ndarray:
+        """Returns as an ``(R, episodes)`` matrix (NaN where a run has fewer episodes)."""
+        a = self.array()
+        out = np.full((runs, episodes), np.nan)
+        m = a[:, 1] < episodes
+        out[a[m, 0].astype(int), a[m, 1].astype(int)] = a[m, 3]
+        return out
+
+    def lengths_matrix(self, runs: int, episodes: int) -> np.ndarray:
+        a = self.array()
+        out = np.full((runs, episodes), np.nan)
+        m = a[:, 1] < episodes
+        out[a[m, 0].astype(int), a[m, 1].astype(int)] = a[m, 4]
+        return out
+
+
+# ---------------------------------------------------------------------- config
+@dataclasses.dataclass
+class TabularConfig:
+    """Hyperparameters shared by the tabular learners (textbook names).
+
+    Attributes:
+        gamma: discount factor in [0, 1]; None takes the env's textbook value
+            (``default_gamma``), or 0.99 for envs that declare none.
+        alpha: step size in (0, 1], a number or a schedule string
+            (``"linear:0.5:0.05:1000"``, ``"exp:0.5:0.999:0.01"``).
+        epsilon: exploration rate of epsilon-greedy in [0, 1], a number or schedule.
+        schedule_unit: whether schedules count ``"episode"`` or ``"step"``.
+        q_init: initial value of every table entry (optimism encourages exploration).
+    """
+
+    gamma: float | None = None
+    alpha: float | str = 0.1
+    epsilon: float | str = 0.1
+    schedule_unit: str = "episode"
+    q_init: float = 0.0
+
+    def __post_init__(self) -> None:
+        from tdlab.explore import parse_schedule
+
+        if self.gamma is not None and not (
+            isinstance(self.gamma, (int, float)) and 0.0 <= float(self.gamma) <= 1.0
+        ):
+            raise ConfigError(f"gamma must lie in [0, 1], got {self.gamma!r}.")
+        if self.gamma is not None:
+            self.gamma = float(self.gamma)
+        a = parse_schedule(self.alpha, "alpha")
+        if min(_bounds(a)) <= 0 or max(_bounds(a)) > 1:
+            raise ConfigError(f"alpha must lie in (0, 1], got {self.alpha!r}.")
+        parse_schedule(self.epsilon, "epsilon", 0.0, 1.0)
+        if self.schedule_unit not in ("episode", "step"):
+            raise ConfigError(
+                f"schedule_unit must be 'episode' or 'step', got {self.schedule_unit!r}."
+            )
+        if not np.isfinite(self.q_init):
+            raise ConfigError(f"q_init must be a finite number, got {self.q_init!r}.")
+
+
+def _bounds(s: Any) -> list[float]:
+    from tdlab.explore import _extremes
+
+    return _extremes(s)
+
+
+def check_unit_interval(name: str, value: Any, open_low: bool = False) -> float:
+    """Validate ``value`` in [0, 1] (or (0, 1]) and return it as a float."""
+    ok = (
+        isinstance(value, (int, float))
+        and not isinstance(value, bool)
+        and (0.0 < value if open_low else 0.0 <= value)
+        and value <= 1.0
+    )
+    if not ok:
+        rng = "(0, 1]" if open_low else "[0, 1]"
+        raise ConfigError(f"{name} must lie in {rng}, got {value!r}.")
+    return float(value)
+
+
+def check_positive_int(name: str, value: Any) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+        raise ConfigError(f"{name} must be a positive integer, got {value!r}.")
+    return int(value)
+
+
+# ---------------------------------------------------------------------- algorithm protocol
+class Algorithm(Protocol):
+    """What :class:`TabularAgent` needs from an update rule."""
+
+    name: str
+    config: Any
+
+    def setup(self, agent: TabularAgent) -> None: ...
+    def start(self, idx: np.ndarray, s: np.ndarray) -> np.ndarray: ...
+    def step(
+        self,
+        s: np.ndarray,
+        a: np.ndarray,
+        r: np.ndarray,
+        s2: np.ndarray,
+        terminated: np.ndarray,
+        truncated: np.ndarray,
+        active: np.ndarray,
+    ) -> np.ndarray: ...
+    def end(self, idx: np.ndarray) -> None: ...
+    def tables(self) -> dict[str, np.ndarray]: ...
+    def load_tables(self, d: dict[str, np.ndarray]) -> None: ...
+    def greedy_q(self) -> np.ndarray: ...
+
+
+# ---------------------------------------------------------------------- the agent
+class TabularAgent:
+    """A tabular learner over ``R`` runs: the loop, the counters and the state.
+
+    Use :func:`tdlab.make_agent` rather than building one directly.
+
+    Attributes:
+        batch: the env batch the runs step in.
+        mdp: the env's exact model, or None.
+        algo: the update rule.
+        steps: transitions taken by each run so far (the same for all runs).
+        episodes: finished episodes per run, shape ``(R,)``.
+        log: the finished episodes.
+    """
+
+    def __init__(
+        self, env: Any, algo: Algorithm, runs: int = 1, seed: int = 0, batched: bool | None = None
+    ) -> None:
+        self.env = env
+        self.runs = check_positive_int("runs", runs)
+        self.seed = int(seed)
+        self.batch, self.mdp = make_batch(env, self.runs, self.seed, batched)
+        self.num_states = self.batch.num_states
+        self.num_actions = self.batch.num_actions
+        cfg_gamma = getattr(algo.config, "gamma", None)
+        self.gamma = float(cfg_gamma) if cfg_gamma is not None else (env_default_gamma(env) or 0.99)
+        self.rng = np.random.default_rng(np.random.SeedSequence(self.seed).spawn(2)[1])
+        self.algo = algo
+        self.steps = 0
+        self.episodes = np.zeros(self.runs, dtype=np.int64)
+        self.ep_return = np.zeros(self.runs)
+        self.ep_length = np.zeros(self.runs, dtype=np.int64)
+        self.run_steps = np.zeros(self.runs, dtype=np.int64)
+        self.log = EpisodeLog()
+        self.train_seconds = 0.0
+        self._s: np.ndarray | None = None
+        self._a: np.ndarray | None = None
+        algo.setup(self)
+
+    @property
+    def name(self) -> str:
+        return self.algo.name
+
+    @property
+    def config(self) -> Any:
+        return self.algo.config
+
+    # -- schedules -------------------------------------------------------------
+    def counter(self, unit: str) -> np.ndarray:
+        """Per-run counter that schedules read: finished episodes or steps taken."""
+        return (
+            self.episodes.astype(float)
+            if unit == "episode"
+            else np.full(self.runs, float(self.steps))
+        )
+
+    # -- the loop --------------------------------------------------------------
+    def learn(
+        self,
+        total_steps: int | None = None,
+        episodes: int | None = None,
+        callback: Callable[[TabularAgent, np.ndarray], bool | None] | None = None,
+    ) -> TabularAgent:
+        """Train until every run has ``episodes`` episodes, or ``total_steps`` steps.
+
+        Both targets are totals (so a resumed agent trains up to the same
+        target). With ``episodes``, a run that is done stops learning while
+        the others finish. ``callback(agent, rows)`` is called after each step
+        that finished episodes (rows as in :class:`EpisodeLog`) and when the
+        loop ends (empty rows); returning False stops the loop after that step.
+        """
+        if (total_steps is None) == (episodes is None):
+            raise ConfigError("learn needs exactly one of total_steps or episodes.")
+        target_steps = (
+            None if total_steps is None else check_positive_int("total_steps", total_steps)
+        )
+        target_eps = None if episodes is None else check_positive_int("episodes", episodes)
+        t_start = time.perf_counter()
+        wall0 = t_start - self.train_seconds
+        all_runs = np.arange(self.runs)
+        if self._s is None:
+            s = self.batch.reset(all_runs)
+            self._s = s
+            self._a = self.algo.start(all_runs, s)
+        s, a = self._s, self._a
+        assert a is not None
+        stop = False
+        while not stop:
+            if target_steps is not None:
+                if self.steps >= target_steps:
+                    break
+                active = np.ones(self.runs, dtype=bool)
+            else:
+                active = self.episodes < target_eps
+                if not active.any():
+                    break
+            s2, r, term, trunc = self.batch.step(a)
+            a2 = self.algo.step(s, a, r, s2, term, trunc, active)
+            self.steps += 1
+            self.run_steps += active
+            self.ep_return += r
+            self.ep_length += 1
+            done = term | trunc
+            rows = np.zeros((0, 6))
+            if done.any():
+                idx = np.flatnonzero(done)
+                fin = idx[active[idx]]
+                if fin.size:
+                    now = time.perf_counter() - wall0
+                    rows = np.column_stack(
+                        [
+                            fin,
+                            self.episodes[fin],
+                            self.run_steps[fin],
+                            self.ep_return[fin],
+                            self.ep_length[fin],
+                            np.full(fin.size, now),
+                        ]
+                    )
+                    self.log.append(rows)
+                    self.episodes[fin] += 1
+                self.algo.end(idx)
+                self.ep_return[idx] = 0.0
+                self.ep_length[idx] = 0
+                s2 = s2.copy()
+                a2 = np.asarray(a2).copy()
+                s2[idx] = self.batch.reset(idx)
+                a2[idx] = self.algo.start(idx, s2[idx])
+            s, a = s2, a2
+            self._s, self._a = s, a
+            if callback is not None and rows.size and callback(self, rows) is False:
+                stop = True
+        self.train_seconds += time.perf_counter() - t_start
+        if callback is not None:
+            callback(self, np.zeros((0, 6)))
+        return self
+
+    # -- acting ----------------------------------------------------------------
+    def greedy_policy(self) -> np.ndarray:
+        """Greedy action per state and run, shape ``(R, S)``; ties to the lowest action."""
+        return np.argmax(self.algo.greedy_q(), axis=-1)
+
+    def act(self, obs: Any, deterministic: bool = True, run: int = 0) -> int:
+        """The action of run ``run`` in state ``obs`` (greedy, or the behaviour policy)."""
+        s = int(obs)
+        if not 0 <= s < self.num_states:
+            raise ConfigError(
+                f"obs must be a state index in [0, {self.num_states - 1}], got {obs!r}."
+            )
+        if deterministic:
+            return int(self.greedy_policy()[run, s])
+        from tdlab.explore import epsilon_greedy
+
+        Q = self.algo.greedy_q()[run, s][None]
+        eps = getattr(self.algo, "current_epsilon", lambda: np.zeros(self.runs))()[run]
+        return int(epsilon_greedy(Q, eps, self.rng)[0])
+
+    def exact_greedy_values(self) -> np.ndarray | None:
+        """``V^pi(start)`` of each run's greedy policy, computed exactly by DP (finite envs only)."""
+        if self.mdp is None:
+            return None
+        from tdlab.errors import MDPError
+        from tdlab.mdp.solvers import start_value
+
+        try:
+            mdp = self.mdp.with_gamma(self.gamma)
+        except MDPError:  # gamma 1 and some state can never terminate
+            return None
+        out = np.empty(self.runs)
+        for r, pol in enumerate(self.greedy_policy()):  # loop over runs; DP itself is vectorized
+            try:
+                out[r] = start_value(mdp, pol)
+            except MDPError:
+                out[r] = np.nan
+        return out
+
+    # -- state -----------------------------------------------------------------
+    def state_dict(self) -> dict[str, Any]:
+        """Everything needed to resume exactly: tables, counters, env and RNG states."""
+        return {
+            "algo": self.algo.name,
+            "config": dataclasses.asdict(self.algo.config),
+            "runs": self.runs,
+            "seed": self.seed,
+            "tables": {k: v.copy() for k, v in self.algo.tables().items()},
+            "counters": {
+                "steps": self.steps,
+                "episodes": self.episodes.copy(),
+                "ep_return": self.ep_return.copy(),
+                "ep_length": self.ep_length.copy(),
+                "run_steps": self.run_steps.copy(),
+                "train_seconds": self.train_seconds,
+                "log_rows": self.log.count,
+            },
+            "loop": None
+            if self._s is None
+            else {"s": self._s.copy(), "a": np.asarray(self._a).copy()},
+            "rng": self.rng.bit_generator.state,
+            "env": self.batch.state_dict(),
+            "log": self.log.array().copy(),
+        }
+
+    def load_state_dict(self, d: dict[str, Any]) -> None:
+        """Restore a :meth:`state_dict`; the algorithm and run count must match."""
+        if d["algo"] != self.algo.name or int(d["runs"]) != self.runs:
+            raise ConfigError(
+                f"this checkpoint is of {d['algo']} with {d['runs']} runs; the agent is {self.algo.name} with {self.runs} runs."
+            )
+        self.algo.load_tables({k: np.asarray(v) for k, v in d["tables"].items()})
+        c = d["counters"]
+        self.steps = int(c["steps"])
+        self.episodes = np.asarray(c["episodes"], dtype=np.int64).copy()
+        self.ep_return = np.asarray(c["ep_return"], dtype=float).copy()
+        self.ep_length = np.asarray(c["ep_length"], dtype=np.int64).copy()
+        self.run_steps = np.asarray(c["run_steps"], dtype=np.int64).copy()
+        self.train_seconds = float(c["train_seconds"])
+        loop = d.get("loop")
+        if loop is None:
+            self._s = self._a = None
+        else:
+            self._s = np.asarray(loop["s"], dtype=np.int64).copy()
+            self._a = np.asarray(loop["a"], dtype=np.int64).copy()
+        self.rng.bit_generator.state = d["rng"]
+        self.batch.load_state_dict(d["env"])
+        self.log = EpisodeLog()
+        self.log.append(np.asarray(d["log"], dtype=float).reshape(-1, 6))
