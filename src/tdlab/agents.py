@@ -42,6 +42,99 @@ for _name, _summary in [
     register(_name, "control", "tdlab.tabular.td_control", "build", _summary)
 
 
+# Prediction: learn V of a fixed policy (tdlab.tabular.prediction, tdlab.tabular.mc)
+register(
+    "mc-prediction",
+    "prediction",
+    "tdlab.tabular.mc",
+    "build",
+    "first- or every-visit Monte Carlo prediction (S&B 5.1)",
+)
+register(
+    "td0",
+    "prediction",
+    "tdlab.tabular.prediction",
+    "build",
+    "TD(0) prediction (Sutton 1988; S&B 6.1)",
+)
+register(
+    "n-step-td", "prediction", "tdlab.tabular.prediction", "build", "n-step TD prediction (S&B 7.1)"
+)
+register(
+    "td-lambda",
+    "prediction",
+    "tdlab.tabular.prediction",
+    "build",
+    "TD(lambda) with accumulating, replacing or true-online traces (S&B 12.2, 12.5)",
+)
+# Monte Carlo and multi-step control
+register(
+    "mc-control",
+    "control",
+    "tdlab.tabular.mc",
+    "build",
+    "on-policy Monte Carlo control, exploring starts or epsilon-soft (S&B 5.3, 5.4)",
+)
+register(
+    "off-policy-mc",
+    "control",
+    "tdlab.tabular.mc",
+    "build",
+    "off-policy Monte Carlo control, weighted importance sampling (S&B 5.7)",
+)
+register("n-step-sarsa", "control", "tdlab.tabular.nstep", "build", "n-step SARSA (S&B 7.2)")
+register(
+    "sarsa-lambda",
+    "control",
+    "tdlab.tabular.traces",
+    "build",
+    "SARSA(lambda) with eligibility traces (S&B 12.7)",
+)
+register(
+    "q-lambda",
+    "control",
+    "tdlab.tabular.traces",
+    "build",
+    "Watkins's Q(lambda), traces cut after exploratory actions (S&B 12.10)",
+)
+register(
+    "dyna-q",
+    "control",
+    "tdlab.tabular.dyna",
+    "build",
+    "Dyna-Q: Q-learning plus planning on a learned model (S&B 8.2)",
+)
+# Bandits (tdlab.bandits)
+register(
+    "epsilon-greedy",
+    "bandit",
+    "tdlab.bandits.agents",
+    "build",
+    "epsilon-greedy action values, sample-average or constant step (S&B 2.2-2.6)",
+)
+register(
+    "ucb",
+    "bandit",
+    "tdlab.bandits.agents",
+    "build",
+    "upper-confidence-bound action selection (Auer et al. 2002; S&B 2.7)",
+)
+register(
+    "thompson",
+    "bandit",
+    "tdlab.bandits.agents",
+    "build",
+    "Thompson sampling, Gaussian or Beta posteriors (Thompson 1933)",
+)
+register(
+    "gradient-bandit",
+    "bandit",
+    "tdlab.bandits.agents",
+    "build",
+    "gradient bandit with a reward baseline (S&B 2.8)",
+)
+
+
 def algorithm_info(name: str) -> AlgoInfo:
     """Look up an algorithm, or raise naming the valid ones and the closest match."""
     if name not in ALGORITHMS:
