@@ -45,7 +45,11 @@ def build_maze(side: int) -> tuple[Any, float]:
 
     t0 = time.perf_counter()
     env = gym.make(
-        "tdlab/GridWorld-v0", map=f"maze:{side}x{side}:0", slip=0.1, step_reward=-0.04, goal_reward=1.0
+        "tdlab/GridWorld-v0",
+        map=f"maze:{side}x{side}:0",
+        slip=0.1,
+        step_reward=-0.04,
+        goal_reward=1.0,
     )
     mdp = from_env(env, gamma=GAMMA)
     return mdp, time.perf_counter() - t0
@@ -68,7 +72,9 @@ def random_arrays(S: int, A: int, k: int, seed: int = 0) -> tuple[list[sp.csr_ma
     return blocks, rng.normal(size=(A, S))
 
 
-def build_random(S: int, A: int, k: int) -> tuple[Any, float, tuple[list[sp.csr_matrix], np.ndarray]]:
+def build_random(
+    S: int, A: int, k: int
+) -> tuple[Any, float, tuple[list[sp.csr_matrix], np.ndarray]]:
     from tdlab.mdp import FiniteMDP
 
     arrays = random_arrays(S, A, k)
@@ -78,7 +84,9 @@ def build_random(S: int, A: int, k: int) -> tuple[Any, float, tuple[list[sp.csr_
 
 
 # ---------------------------------------------------------------------- contenders
-def plain_numpy_vi(P: list[sp.csr_matrix], R: np.ndarray, gamma: float, live: np.ndarray, v_star: np.ndarray) -> tuple[float, int]:
+def plain_numpy_vi(
+    P: list[sp.csr_matrix], R: np.ndarray, gamma: float, live: np.ndarray, v_star: np.ndarray
+) -> tuple[float, int]:
     """Textbook vectorized VI: one sparse matvec per action per sweep, oracle-stopped."""
     t0 = time.perf_counter()
     A, S = R.shape
@@ -109,13 +117,23 @@ def _toolbox_worker(P: list, R: np.ndarray, gamma: float, v_star: np.ndarray, ou
         t1 = time.perf_counter()
         vi.run()
         err = float(np.max(np.abs(np.asarray(vi.V) - v_star)))
-        out.put({"build_s": build, "solve_s": time.perf_counter() - t1, "sweeps": vi.iter, "error": err, "epsilon": eps})
+        out.put(
+            {
+                "build_s": build,
+                "solve_s": time.perf_counter() - t1,
+                "sweeps": vi.iter,
+                "error": err,
+                "epsilon": eps,
+            }
+        )
         if err <= ACCURACY:
             return
         eps /= 10
 
 
-def pymdptoolbox_vi(P: list, R: np.ndarray, gamma: float, v_star: np.ndarray, timeout: float) -> dict[str, Any]:
+def pymdptoolbox_vi(
+    P: list, R: np.ndarray, gamma: float, v_star: np.ndarray, timeout: float
+) -> dict[str, Any]:
     """pymdptoolbox's ValueIteration in a subprocess, threshold tightened to reach ACCURACY."""
     try:
         import mdptoolbox  # noqa: F401
@@ -151,7 +169,7 @@ def tdlab_solvers(build_s: float, mdp: Any, v_star: np.ndarray) -> dict[str, dic
         "value-iteration": {"tol": 2 * ACCURACY},  # V within tol/2 of V*
         "gauss-seidel": {"tol": 2 * ACCURACY},
         "modified-policy-iteration": {"tol": 2 * ACCURACY},
-        "policy-iteration": {},
+        "policy-iteration": {"tol": ACCURACY},  # stops once ||V^pi - V*|| <= 1e-6 is proven
     }
     for method, kw in runs.items():
         t0 = time.perf_counter()
@@ -174,18 +192,29 @@ def memory_bytes(mdp: Any) -> int:
     return int(P.nbytes)
 
 
-def run_case(name: str, mdp: Any, build_s: float, arrays: tuple[list, np.ndarray], timeout: float) -> dict[str, Any]:
+def run_case(
+    name: str, mdp: Any, build_s: float, arrays: tuple[list, np.ndarray], timeout: float
+) -> dict[str, Any]:
     from tdlab.mdp import policy_iteration
 
     print(f"\n== {name}: {mdp}", file=sys.stderr)
-    ref = policy_iteration(mdp)  # exact up to the linear solver
+    ref = policy_iteration(mdp, tol=1e-11)  # V* to 1e-11, far below the compared accuracyr
     v_star = ref.V
     P, R = arrays
     live = (~mdp.terminal).astype(float)
-    rows = {"states": mdp.num_states, "nnz": mdp.nnz, "P_bytes": memory_bytes(mdp), "dense_bytes": 8 * mdp.num_actions * mdp.num_states**2}
+    rows = {
+        "states": mdp.num_states,
+        "nnz": mdp.nnz,
+        "P_bytes": memory_bytes(mdp),
+        "dense_bytes": 8 * mdp.num_actions * mdp.num_states**2,
+    }
     rows["tdlab"] = tdlab_solvers(build_s, mdp, v_star)
     plain_s, plain_sweeps = plain_numpy_vi(P, R, mdp.gamma, live, v_star)
-    rows["plain-numpy-vi"] = {"total_s": build_s + plain_s, "solve_s": plain_s, "sweeps": plain_sweeps}
+    rows["plain-numpy-vi"] = {
+        "total_s": build_s + plain_s,
+        "solve_s": plain_s,
+        "sweeps": plain_sweeps,
+    }
     rows["pymdptoolbox"] = pymdptoolbox_vi(P, R, mdp.gamma, v_star, timeout)
     best = min(rows["tdlab"].items(), key=lambda kv: kv[1]["total_s"])
     rows["best_tdlab"] = best[0]
@@ -199,20 +228,36 @@ def run_case(name: str, mdp: Any, build_s: float, arrays: tuple[list, np.ndarray
 
 
 def print_case(name: str, r: dict[str, Any]) -> None:
-    print(f"\n{name}: {r['states']:,} states, {r['nnz']:,} nonzeros, P uses {r['P_bytes'] / 2**20:.1f} MiB (dense would be {r['dense_bytes'] / 2**30:.1f} GiB)")
-    print(f"  {'contender':34s} {'build s':>8s} {'solve s':>8s} {'total s':>8s} {'iters':>7s} {'|V-V*|':>9s}")
+    print(
+        f"\n{name}: {r['states']:,} states, {r['nnz']:,} nonzeros, P uses {r['P_bytes'] / 2**20:.1f} MiB (dense would be {r['dense_bytes'] / 2**30:.1f} GiB)"
+    )
+    print(
+        f"  {'contender':34s} {'build s':>8s} {'solve s':>8s} {'total s':>8s} {'iters':>7s} {'|V-V*|':>9s}"
+    )
     for method, m in r["tdlab"].items():
-        print(f"  tdlab {method:28s} {m['build_s']:8.3f} {m['solve_s']:8.3f} {m['total_s']:8.3f} {m['iterations']:7d} {m['error']:9.1e}")
+        print(
+            f"  tdlab {method:28s} {m['build_s']:8.3f} {m['solve_s']:8.3f} {m['total_s']:8.3f} {m['iterations']:7d} {m['error']:9.1e}"
+        )
     p = r["plain-numpy-vi"]
-    print(f"  {'plain numpy VI (oracle stop)':34s} {r['tdlab']['value-iteration']['build_s']:8.3f} {p['solve_s']:8.3f} {p['total_s']:8.3f} {p['sweeps']:7d} {'<=1e-06':>9s}")
+    print(
+        f"  {'plain numpy VI (oracle stop)':34s} {r['tdlab']['value-iteration']['build_s']:8.3f} {p['solve_s']:8.3f} {p['total_s']:8.3f} {p['sweeps']:7d} {'<=1e-06':>9s}"
+    )
     tb = r["pymdptoolbox"]
     if "skipped" in tb:
         print(f"  pymdptoolbox: {tb['skipped']}")
     elif "solve_s" in tb:
-        print(f"  {'pymdptoolbox ValueIteration':34s} {tb['build_s']:8.3f} {tb['solve_s']:8.3f} {tb['build_s'] + tb['solve_s']:8.3f} {tb['sweeps']:7d} {tb['error']:9.1e}  (epsilon {tb['epsilon']:g})")
+        print(
+            f"  {'pymdptoolbox ValueIteration':34s} {tb['build_s']:8.3f} {tb['solve_s']:8.3f} {tb['build_s'] + tb['solve_s']:8.3f} {tb['sweeps']:7d} {tb['error']:9.1e}  (epsilon {tb['epsilon']:g})"
+        )
     if "timed_out_after_s" in tb:
-        built = f"constructor took {tb['build_s']:.1f} s" if "build_s" in tb else "constructor still running"
-        print(f"  pymdptoolbox ValueIteration: stopped after {tb['timed_out_after_s']:.0f} s ({built})")
+        built = (
+            f"constructor took {tb['build_s']:.1f} s"
+            if "build_s" in tb
+            else "constructor still running"
+        )
+        print(
+            f"  pymdptoolbox ValueIteration: stopped after {tb['timed_out_after_s']:.0f} s ({built})"
+        )
     print(f"  best tdlab ({r['best_tdlab']}) vs plain numpy VI: {r['ratio_vs_plain']:.1f}x")
     if "ratio_vs_pymdptoolbox" in r:
         print(f"  best tdlab vs pymdptoolbox: {r['ratio_vs_pymdptoolbox']:.0f}x")
@@ -223,7 +268,12 @@ def print_case(name: str, r: dict[str, Any]) -> None:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="small models (a smoke run)")
-    ap.add_argument("--toolbox-timeout", type=float, default=600.0, help="seconds allowed to pymdptoolbox per model")
+    ap.add_argument(
+        "--toolbox-timeout",
+        type=float,
+        default=600.0,
+        help="seconds allowed to pymdptoolbox per model",
+    )
     ap.add_argument("--json", action="store_true", help="print one JSON object instead of tables")
     args = ap.parse_args(argv)
     side, S_rand = (61, 2000) if args.quick else (447, 20_000)

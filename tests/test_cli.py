@@ -239,8 +239,8 @@ def test_plot_writes_png(capsys, tmp_path, env_id):
         (["solve", "tdlab/ThreeState-v0", "--set", "max_iter=abc"], "max_iter must be an integer"),
         (["solve", "tdlab/ThreeState-v0", "--set", "env.slip=2"], "slip"),
         (
-            ["solve", "tdlab/ThreeState-v0", "--method", "policy-iteration", "--set", "tol=1e-3"],
-            "tol",
+            ["solve", "tdlab/GridWorld-v0", "--method", "policy-iteration", "--set", "tol=1e-3"],
+            "tol needs gamma < 1",
         ),
         (["solve", "tdlab/ThreeState-v0", "--gamma", "1.5"], "gamma"),
         (["solve", "tdlab/Thermostat-v0"], "does not publish an exact finite model"),

@@ -321,8 +321,17 @@ def test_solver_argument_errors():
         value_iteration(mdp, tol=0)
     with pytest.raises(ConfigError, match=r"horizon must be a positive integer"):
         backward_induction(mdp, 0)
-    with pytest.raises(ConfigError, match=r"policy-iteration does not take tol"):
-        solve(mdp, "policy-iteration", tol=1e-3)
+    with pytest.raises(ConfigError, match=r"policy-iteration does not take m"):
+        solve(mdp, "policy-iteration", m=3)
+
+
+def test_policy_iteration_tol_stops_early_with_an_honest_bound():
+    mdp = random_mdp(300, 4, 6, seed=11, gamma=0.99)
+    exact = policy_iteration(mdp)
+    for tol in (1e-2, 1e-6):
+        res = policy_iteration(mdp, tol=tol)
+        assert res.converged and res.bound is not None and res.bound <= tol
+        assert np.max(np.abs(res.V - exact.V)) <= tol
 
 
 def test_non_finite_env_has_no_model():

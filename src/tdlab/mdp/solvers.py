@@ -319,7 +319,9 @@ def _policy_rows(mdp: FiniteMDP, pi: np.ndarray) -> tuple[Any, np.ndarray]:
     return mdp.policy_matrix(pi), np.einsum("sa,as->s", pi, mdp.R_sa)
 
 
-def _exact_values(mdp: FiniteMDP, pi: np.ndarray, x0: np.ndarray | None = None) -> np.ndarray:
+def _exact_values(
+    mdp: FiniteMDP, pi: np.ndarray, x0: np.ndarray | None = None, krylov: list[bool] | None = None
+) -> np.ndarray:
     """Solve ``(I - gamma P_pi) V = r_pi`` on the non-terminal states.
 
     Sparse models first try BiCGSTAB (warm-started from ``x0``), which needs a
@@ -341,7 +343,10 @@ def _exact_values(mdp: FiniteMDP, pi: np.ndarray, x0: np.ndarray | None = None) 
             P_pi = P_pi[idx][:, idx]
         M = (sp.identity(P_pi.shape[0], format="csr") - g * P_pi).tocsr()
         b = r_pi[live]
-        x = _krylov(M, b, None if x0 is None else x0[live])
+        use = krylov is None or krylov[0]
+        x = _krylov(M, b, None if x0 is None else x0[live]) if use else None
+        if x is None and krylov is not None:
+            krylov[0] = False
         if x is None:
             with np.errstate(all="ignore"):
                 x = spla.spsolve(M.tocsc(), b)
@@ -559,6 +564,7 @@ def policy_iteration(
     policy0: np.ndarray | None = None,
     evaluation: str = "exact",
     trace: bool = False,
+    tol: float | None = None,
 ) -> SolveResult:
     """Howard's policy iteration: exact evaluation, greedy improvement, until stable.
 
@@ -570,9 +576,14 @@ def policy_iteration(
             policy, which gamma = 1 needs); otherwise greedy on the immediate reward.
         evaluation: ``"exact"`` (sparse linear solve) or ``"iterative"``.
         trace: record each evaluation and improvement step.
+        tol: if given, stop as soon as ``||V^pi - V*|| <= tol`` is guaranteed
+            (Bellman residual ``delta`` of ``V^pi`` with ``delta / (1 - gamma) <= tol``)
+            instead of waiting for a stable policy; long-horizon problems spend
+            most improvement steps on changes far below any useful accuracy.
 
     Returns:
-        A :class:`SolveResult`; ``converged`` means the policy is optimal.
+        A :class:`SolveResult`; ``converged`` means the policy is stable (optimal),
+        or, with ``tol``, that the bound was reached.
 
     >>> from tdlab.mdp.examples import two_state_mdp
     >>> policy_iteration(two_state_mdp()).policy
@@ -589,17 +600,23 @@ def policy_iteration(
         policy = _initial_proper_policy(mdp)
     else:
         policy = _greedy_rows(mdp.R_sa.T)
+    if tol is not None:
+        _check_tol(tol, max_iter)
+        if mdp.gamma == 1.0:
+            raise ConfigError("policy-iteration's tol needs gamma < 1 (no contraction bound at gamma 1).")
     records: list[dict[str, Any]] | None = [] if trace else None
     converged = False
     k = 0
     V = np.zeros(mdp.num_states)
     delta = np.inf
+    krylov = [True]  # switched off for the rest of the run once BiCGSTAB fails
+    bound: float | None = None
     for k in range(1, int(max_iter) + 1):
         if evaluation == "exact":
             pi = mdp.as_stochastic(policy)
             if mdp.gamma == 1.0:
                 mdp.check_terminates(pi)
-            V_new = _exact_values(mdp, pi, x0=V if k > 1 else None)
+            V_new = _exact_values(mdp, pi, x0=V if k > 1 else None, krylov=krylov)
         else:
             V_new = evaluate_policy(mdp, policy, method=evaluation).V
         V = V_new
@@ -623,6 +640,11 @@ def policy_iteration(
             )
         if changed == 0:
             converged = True
+            bound = 0.0
+            break
+        if tol is not None and delta / (1.0 - mdp.gamma) <= tol:
+            converged = True
+            bound = delta / (1.0 - mdp.gamma)
             break
         policy = np.where(improve, _greedy_rows(Q), policy)
         if records is not None:
@@ -635,7 +657,6 @@ def policy_iteration(
                     "changed": changed,
                 }
             )
-    bound = 0.0 if converged else None
     return _finish(mdp, V, "policy-iteration", k, converged, delta, t0, bound, records)
 
 
@@ -760,7 +781,7 @@ SOLVERS: dict[str, Callable[..., SolveResult]] = {
 _SOLVER_KWARGS = {
     "value-iteration": {"tol", "max_iter", "V0", "blocks", "trace", "callback"},
     "gauss-seidel": {"tol", "max_iter", "V0", "blocks", "trace", "callback"},
-    "policy-iteration": {"max_iter", "policy0", "evaluation", "trace"},
+    "policy-iteration": {"max_iter", "policy0", "evaluation", "trace", "tol"},
     "modified-policy-iteration": {"tol", "m", "max_iter", "trace"},
 }
 
