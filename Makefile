@@ -4,6 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 PIP    := $(BIN)/python -m pip
 STAMP  := $(VENV)/.installed
+LINT_DIRS := $(wildcard src tests benchmarks examples)
 
 .PHONY: demo test test-fast lint bench clean venv
 
@@ -19,15 +20,15 @@ demo: $(STAMP)  ## solve the 4x3 gridworld exactly, print values and policy, wri
 	$(BIN)/python -m tdlab.demo --out out/demo
 
 test: $(STAMP)  ## the whole suite, learning tests included (what CI runs)
-	$(BIN)/ruff check src tests benchmarks examples
+	$(BIN)/ruff check $(LINT_DIRS)
 	$(BIN)/python -m pytest --slow -q
 
 test-fast: $(STAMP)  ## skip the tests marked slow
 	$(BIN)/python -m pytest -q
 
 lint: $(STAMP)
-	$(BIN)/ruff check src tests benchmarks examples
-	$(BIN)/ruff format --check src tests benchmarks examples
+	$(BIN)/ruff check $(LINT_DIRS)
+	$(BIN)/ruff format --check $(LINT_DIRS)
 
 bench: $(STAMP)
 	$(PIP) install --quiet -e ".[bench]"
