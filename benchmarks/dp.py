@@ -161,7 +161,9 @@ def pymdptoolbox_vi(
     return last
 
 
-def tdlab_solvers(build_s: float, mdp: Any, v_star: np.ndarray) -> dict[str, dict[str, Any]]:
+def tdlab_solvers(
+    build_s: float, mdp: Any, v_star: np.ndarray, skip: tuple[str, ...] = ()
+) -> dict[str, dict[str, Any]]:
     from tdlab.mdp import solve
 
     out = {}
@@ -172,6 +174,8 @@ def tdlab_solvers(build_s: float, mdp: Any, v_star: np.ndarray) -> dict[str, dic
         "policy-iteration": {"tol": ACCURACY},  # stops once ||V^pi - V*|| <= 1e-6 is proven
     }
     for method, kw in runs.items():
+        if method in skip:
+            continue
         t0 = time.perf_counter()
         res = solve(mdp, method, **kw)
         solve_s = time.perf_counter() - t0
@@ -193,12 +197,17 @@ def memory_bytes(mdp: Any) -> int:
 
 
 def run_case(
-    name: str, mdp: Any, build_s: float, arrays: tuple[list, np.ndarray], timeout: float
+    name: str,
+    mdp: Any,
+    build_s: float,
+    arrays: tuple[list, np.ndarray],
+    timeout: float,
+    skip: tuple[str, ...] = (),
 ) -> dict[str, Any]:
     from tdlab.mdp import policy_iteration
 
     print(f"\n== {name}: {mdp}", file=sys.stderr)
-    ref = policy_iteration(mdp, tol=1e-11)  # V* to 1e-11, far below the compared accuracyr
+    ref = policy_iteration(mdp, tol=1e-11)  # V* to 1e-11, far below the compared accuracy
     v_star = ref.V
     P, R = arrays
     live = (~mdp.terminal).astype(float)
@@ -208,7 +217,7 @@ def run_case(
         "P_bytes": memory_bytes(mdp),
         "dense_bytes": 8 * mdp.num_actions * mdp.num_states**2,
     }
-    rows["tdlab"] = tdlab_solvers(build_s, mdp, v_star)
+    rows["tdlab"] = tdlab_solvers(build_s, mdp, v_star, skip)
     plain_s, plain_sweeps = plain_numpy_vi(P, R, mdp.gamma, live, v_star)
     rows["plain-numpy-vi"] = {
         "total_s": build_s + plain_s,
@@ -280,7 +289,16 @@ def main(argv: list[str] | None = None) -> int:
     results = {}
     mdp, build_s = build_maze(side)
     P = [sp.csr_matrix(mdp.P(a)) for a in range(mdp.num_actions)]
-    results["maze"] = run_case("maze", mdp, build_s, (P, mdp.R_sa), args.toolbox_timeout)
+    # Modified PI with m = 20 needs tens of thousands of sweeps on the long maze
+    # corridors (measured: residual 3e-3 after 200 steps and 4.4 s), so it is left out there.
+    results["maze"] = run_case(
+        "maze",
+        mdp,
+        build_s,
+        (P, mdp.R_sa),
+        args.toolbox_timeout,
+        skip=("modified-policy-iteration",),
+    )
     mdp, build_s, arrays = build_random(S_rand, 4, 10)
     results["random"] = run_case("random", mdp, build_s, arrays, args.toolbox_timeout)
     if args.json:

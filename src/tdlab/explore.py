@@ -141,6 +141,24 @@ def _extremes(s: Schedule) -> list[float]:
 
 
 # ---------------------------------------------------------------------- action selection
+def row_max(Q: np.ndarray) -> np.ndarray:
+    """``Q.max(axis=-1)``, fast for the few actions tabular problems have.
+
+    numpy's reduction over a short last axis is slow (tens of microseconds for a
+    (1000, 4) array); an elementwise maximum over the A columns is ~10x faster.
+
+    >>> row_max(np.array([[1.0, 3.0, 2.0], [0.0, -1.0, 5.0]])).tolist()
+    [3.0, 5.0]
+    """
+    Q = np.asarray(Q)
+    if Q.ndim < 2 or Q.shape[-1] > 32:
+        return Q.max(axis=-1)
+    out = Q[..., 0].copy()
+    for j in range(1, Q.shape[-1]):
+        np.maximum(out, Q[..., j], out=out)
+    return out
+
+
 def argmax_random(Q: np.ndarray, rng: np.random.Generator) -> np.ndarray:
     """Greedy actions over the last axis of ``Q``, ties broken uniformly at random.
 
@@ -151,14 +169,15 @@ def argmax_random(Q: np.ndarray, rng: np.random.Generator) -> np.ndarray:
     """
     Q = np.asarray(Q)
     noise = rng.random(Q.shape)
-    best = Q == Q.max(axis=-1, keepdims=True)
-    # Among the tied maxima pick the one with the largest uniform key.
-    return np.argmax(np.where(best, noise, -1.0), axis=-1)
+    best = Q == row_max(Q)[..., None]
+    # Among the tied maxima pick the one with the largest uniform key (noise > 0 a.s.).
+    noise *= best
+    return np.argmax(noise, axis=-1)
 
 
 def greedy_probs(Q: np.ndarray) -> np.ndarray:
     """Probabilities of the greedy policy, ties sharing equally; shape of ``Q``."""
-    best = Q == Q.max(axis=-1, keepdims=True)
+    best = Q == row_max(Q)[..., None]
     return best / best.sum(axis=-1, keepdims=True)
 
 

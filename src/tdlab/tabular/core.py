@@ -22,6 +22,10 @@ An algorithm plugs into :class:`TabularAgent` through three hooks:
 * ``step(s, a, r, s2, terminated, truncated, active) -> a2``: learn from one
   transition of every run (only where ``active``) and return the next actions;
 * ``end(idx)``: episodes of runs ``idx`` just ended (Monte Carlo updates, trace resets).
+
+An algorithm may also define ``start_states(idx) -> states`` to pick the start
+states of new episodes itself (Monte Carlo with exploring starts; it needs the
+model batch, which can put a run in any state).
 """
 
 from __future__ import annotations
@@ -29,7 +33,7 @@ from __future__ import annotations
 import dataclasses
 import time
 from collections.abc import Callable
-from typing import Any, Protocol
+from typing import Any, ClassVar, Protocol
 
 import numpy as np
 
@@ -87,16 +91,28 @@ class ModelBatch:
         self.t[idx] = 0
         return self.s[idx].copy()
 
-    def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        s2, r = sample_transitions(self.mdp, self.s, actions, self.rng)
+    def step(
+        self, actions: np.ndarray, active: np.ndarray | None = None
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Step every run (or only the ``active`` ones: the others stay put, reward 0)."""
+        if active is None or active.all():
+            s2, r = sample_transitions(self.mdp, self.s, actions, self.rng)
+            self.t += 1
+        else:
+            s2 = self.s.copy()
+            r = np.zeros(self.runs)
+            s2[active], r[active] = sample_transitions(self.mdp, self.s[active], actions[active], self.rng)
+            self.t += active
         self.s = s2
-        self.t += 1
         terminated = self.mdp.terminal[s2]
         truncated = (
             ~terminated & (self.t >= self.max_steps)
             if self.max_steps
             else np.zeros(self.runs, bool)
         )
+        if active is not None:
+            terminated &= active
+            truncated &= active
         return s2.copy(), r, terminated, truncated
 
     @property
@@ -154,13 +170,18 @@ class GymBatch:
             out.append(int(obs))
         return np.asarray(out, dtype=np.int64)
 
-    def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    def step(
+        self, actions: np.ndarray, active: np.ndarray | None = None
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Step every env (or only the ``active`` ones: the others stay put, reward 0)."""
         R = self.runs
-        s2 = np.empty(R, dtype=np.int64)
-        r = np.empty(R)
-        term = np.empty(R, dtype=bool)
-        trunc = np.empty(R, dtype=bool)
+        s2 = self.s.copy()
+        r = np.zeros(R)
+        term = np.zeros(R, dtype=bool)
+        trunc = np.zeros(R, dtype=bool)
         for i, env in enumerate(self.envs):
+            if active is not None and not active[i]:
+                continue
             obs, rew, te, tr, _ = env.step(int(actions[i]))
             s2[i], r[i], term[i], trunc[i] = (
                 int(obs),
@@ -225,7 +246,7 @@ class EnvBatch(Protocol):
 
     def reset(self, idx: np.ndarray, states: np.ndarray | None = None) -> np.ndarray: ...
     def step(
-        self, actions: np.ndarray
+        self, actions: np.ndarray, active: np.ndarray | None = None
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]: ...
     def state_dict(self) -> dict[str, Any]: ...
     def load_state_dict(self, d: dict[str, Any]) -> None: ...
@@ -335,23 +356,17 @@ class TabularConfig:
     schedule_unit: str = "episode"
     q_init: float = 0.0
 
+    #: True in subclasses where ``alpha = None`` is legal (it means sample averages).
+    alpha_may_be_none: ClassVar[bool] = False
+
     def __post_init__(self) -> None:
         from tdlab.explore import parse_schedule
 
-        if self.gamma is not None and not (
-            isinstance(self.gamma, (int, float)) and 0.0 <= float(self.gamma) <= 1.0
-        ):
-            raise ConfigError(f"gamma must lie in [0, 1], got {self.gamma!r}.")
-        if self.gamma is not None:
-            self.gamma = float(self.gamma)
-        a = parse_schedule(self.alpha, "alpha")
-        if min(_bounds(a)) <= 0 or max(_bounds(a)) > 1:
-            raise ConfigError(f"alpha must lie in (0, 1], got {self.alpha!r}.")
+        self.gamma = check_gamma(self.gamma)
+        if not (self.alpha is None and self.alpha_may_be_none):
+            check_step_size("alpha", self.alpha)
         parse_schedule(self.epsilon, "epsilon", 0.0, 1.0)
-        if self.schedule_unit not in ("episode", "step"):
-            raise ConfigError(
-                f"schedule_unit must be 'episode' or 'step', got {self.schedule_unit!r}."
-            )
+        check_schedule_unit(self.schedule_unit)
         if not np.isfinite(self.q_init):
             raise ConfigError(f"q_init must be a finite number, got {self.q_init!r}.")
 
@@ -360,6 +375,33 @@ def _bounds(s: Any) -> list[float]:
     from tdlab.explore import _extremes
 
     return _extremes(s)
+
+
+def check_gamma(gamma: Any) -> float | None:
+    """Validate a discount factor in [0, 1] (None: the env's default) and return it as a float."""
+    if gamma is None:
+        return None
+    if isinstance(gamma, bool) or not (
+        isinstance(gamma, (int, float)) and 0.0 <= float(gamma) <= 1.0
+    ):
+        raise ConfigError(f"gamma must lie in [0, 1], got {gamma!r}.")
+    return float(gamma)
+
+
+def check_step_size(name: str, spec: Any) -> Any:
+    """Validate a step size (a number or schedule string) whose values lie in (0, 1]."""
+    from tdlab.explore import parse_schedule
+
+    sched = parse_schedule(spec, name)
+    if min(_bounds(sched)) <= 0 or max(_bounds(sched)) > 1:
+        raise ConfigError(f"{name} must lie in (0, 1], got {spec!r}.")
+    return spec
+
+
+def check_schedule_unit(unit: Any) -> str:
+    if unit not in ("episode", "step"):
+        raise ConfigError(f"schedule_unit must be 'episode' or 'step', got {unit!r}.")
+    return str(unit)
 
 
 def check_unit_interval(name: str, value: Any, open_low: bool = False) -> float:
@@ -487,8 +529,9 @@ class TabularAgent:
         t_start = time.perf_counter()
         wall0 = t_start - self.train_seconds
         all_runs = np.arange(self.runs)
+        all_active = np.ones(self.runs, dtype=bool)
         if self._s is None:
-            s = self.batch.reset(all_runs)
+            s = self._reset(all_runs)
             self._s = s
             self._a = self.algo.start(all_runs, s)
         s, a = self._s, self._a
@@ -498,17 +541,23 @@ class TabularAgent:
             if target_steps is not None:
                 if self.steps >= target_steps:
                     break
-                active = np.ones(self.runs, dtype=bool)
+                active = all_active
+                partial = False
             else:
                 active = self.episodes < target_eps
                 if not active.any():
                     break
-            s2, r, term, trunc = self.batch.step(a)
+                partial = not active.all()
+            # Runs that reached their episode target wait at the start of their
+            # next episode: no env step, no learning, no RNG drawn for them by the env.
+            s2, r, term, trunc = self.batch.step(a, active if partial else None)
             a2 = self.algo.step(s, a, r, s2, term, trunc, active)
+            if partial:
+                a2 = np.where(active, a2, a)
             self.steps += 1
             self.run_steps += active
             self.ep_return += r
-            self.ep_length += 1
+            self.ep_length += active
             done = term | trunc
             rows = np.zeros((0, 6))
             if done.any():
@@ -533,7 +582,7 @@ class TabularAgent:
                 self.ep_length[idx] = 0
                 s2 = s2.copy()
                 a2 = np.asarray(a2).copy()
-                s2[idx] = self.batch.reset(idx)
+                s2[idx] = self._reset(idx)
                 a2[idx] = self.algo.start(idx, s2[idx])
             s, a = s2, a2
             self._s, self._a = s, a
@@ -543,6 +592,16 @@ class TabularAgent:
         if callback is not None:
             callback(self, np.zeros((0, 6)))
         return self
+
+    def _reset(self, idx: np.ndarray) -> np.ndarray:
+        """Start new episodes of runs ``idx``, in states the algorithm picks if it wants to.
+
+        An algorithm with a ``start_states(idx)`` method (exploring starts) chooses
+        them; otherwise the env's start distribution does.
+        """
+        chooser = getattr(self.algo, "start_states", None)
+        states = None if chooser is None else chooser(idx)
+        return self.batch.reset(idx) if states is None else self.batch.reset(idx, states)
 
     # -- acting ----------------------------------------------------------------
     def greedy_policy(self) -> np.ndarray:

@@ -25,7 +25,14 @@ from typing import Any
 
 import numpy as np
 
-from tdlab.explore import argmax_random, epsilon_greedy, epsilon_greedy_probs, parse_schedule
+from tdlab.explore import (
+    Constant,
+    argmax_random,
+    epsilon_greedy,
+    epsilon_greedy_probs,
+    parse_schedule,
+    row_max,
+)
 from tdlab.tabular.core import TabularAgent, TabularConfig
 
 
@@ -68,15 +75,23 @@ class OneStepTD:
         return q if self.Q2 is None else q + self.Q2[runs, s]
 
     def current_epsilon(self) -> np.ndarray:
-        return np.asarray(self.epsilon(self.agent.counter(self.config.schedule_unit)), dtype=float)
+        """Epsilon of each run now, shape ``(R,)``."""
+        return np.broadcast_to(np.asarray(self._value(self.epsilon), dtype=float), (self.runs.size,))
+
+    def _value(self, sched: Any) -> Any:
+        # A constant needs no per-run array (a measurable cost at every step).
+        if isinstance(sched, Constant):
+            return sched.value
+        return np.asarray(sched(self.agent.counter(self.config.schedule_unit)), dtype=float)
 
     def start(self, idx: np.ndarray, s: np.ndarray) -> np.ndarray:
-        return epsilon_greedy(self.behaviour_q(s, idx), self.current_epsilon()[idx], self.rng)
+        eps = self._value(self.epsilon)
+        return epsilon_greedy(self.behaviour_q(s, idx), eps if np.ndim(eps) == 0 else eps[idx], self.rng)
 
     # -- learning ----------------------------------------------------------------
     def step(self, s, a, r, s2, terminated, truncated, active) -> np.ndarray:
         runs = self.runs
-        eps = self.current_epsilon()
+        eps = self._value(self.epsilon)
         alpha = (
             np.asarray(self.alpha(self.agent.counter(self.config.schedule_unit)), dtype=float)
             * active
@@ -89,7 +104,7 @@ class OneStepTD:
             self.Q[runs, s, a] += alpha * (target - self.Q[runs, s, a])
             return a2
         if self.name == "q-learning":
-            target = r + g * live * self.Q[runs, s2].max(axis=1)
+            target = r + g * live * row_max(self.Q[runs, s2])
             self.Q[runs, s, a] += alpha * (target - self.Q[runs, s, a])
         elif self.name == "expected-sarsa":
             q2 = self.Q[runs, s2]
