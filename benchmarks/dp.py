@@ -105,7 +105,16 @@ def _toolbox_worker(P: list, R: np.ndarray, gamma: float, v_star: np.ndarray, ou
     import mdptoolbox.mdp
 
     t0 = time.perf_counter()
-    vi = mdptoolbox.mdp.ValueIteration(P, R.T.copy(), gamma, epsilon=ACCURACY, max_iter=10**7)
+    try:
+        vi = mdptoolbox.mdp.ValueIteration(P, R.T.copy(), gamma, epsilon=ACCURACY, max_iter=10**7)
+    except (MemoryError, Exception) as exc:  # its validation densifies sparse P
+        out.put(
+            {
+                "failed": f"{type(exc).__name__}: {str(exc)[:120]}",
+                "after_s": time.perf_counter() - t0,
+            }
+        )
+        return
     build = time.perf_counter() - t0
     out.put({"build_s": build})
     eps = ACCURACY
@@ -155,7 +164,7 @@ def pymdptoolbox_vi(
             proc.join()
             last["timed_out_after_s"] = timeout
             break
-        if "error" in last and last["error"] <= ACCURACY:
+        if ("error" in last and last["error"] <= ACCURACY) or "failed" in last:
             break
     proc.join(timeout=5)
     return last
@@ -252,6 +261,10 @@ def print_case(name: str, r: dict[str, Any]) -> None:
         f"  {'plain numpy VI (oracle stop)':34s} {r['tdlab']['value-iteration']['build_s']:8.3f} {p['solve_s']:8.3f} {p['total_s']:8.3f} {p['sweeps']:7d} {'<=1e-06':>9s}"
     )
     tb = r["pymdptoolbox"]
+    if "failed" in tb:
+        print(
+            f"  pymdptoolbox ValueIteration: could not build the model after {tb['after_s']:.1f} s ({tb['failed']})"
+        )
     if "skipped" in tb:
         print(f"  pymdptoolbox: {tb['skipped']}")
     elif "solve_s" in tb:

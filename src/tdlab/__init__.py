@@ -23,6 +23,13 @@ def make_agent(algo: str, env: Any, **kwargs: Any) -> Any:
     return _make(algo, env, **kwargs)
 
 
+def train(algo: str | None = None, env_id: str | None = None, **kwargs: Any) -> dict[str, Any]:
+    """Train into a run directory and return the summary; see :func:`tdlab.run.harness.train`."""
+    from tdlab.run.harness import train as _train
+
+    return _train(algo, env_id, **kwargs)
+
+
 def __getattr__(name: str) -> Any:
     if name == "ALGORITHMS":
         from tdlab.agents import ALGORITHMS

@@ -1,7 +1,9 @@
-"""tdlab's command line: ``tdlab envs`` and ``tdlab solve``.
+"""tdlab's command line: ``envs``, ``solve``, ``algos``, ``train``, ``eval`` and ``plot``.
 
 Argument parsing and output only; the work is done by :mod:`tdlab.mdp` (exact
-DP), :mod:`tdlab.display` (rich tables) and :mod:`tdlab.plots` (PNGs).
+DP), :mod:`tdlab.run` (the experiment harness: run directories, evaluation,
+checkpoints, resume, learning curves), :mod:`tdlab.display` (rich tables) and
+:mod:`tdlab.plots` (PNGs).
 
 Output contract: pretty tables go to stdout; with ``--json`` stdout holds
 exactly one JSON object and notes go to stderr. Bad input stops with one line
@@ -14,22 +16,34 @@ Examples::
     tdlab solve tdlab/GridWorld-v0 --set env.map=cliff --method policy-iteration
     tdlab solve FrozenLake-v1 --gamma 0.95 --trace --plot frozen.png
     tdlab solve FrozenLake-v1 --horizon 100 --json
+    tdlab algos
+    tdlab train q-learning tdlab/CliffWalking-v0 --episodes 300 --runs 20 --run-dir runs/q
+    tdlab train sarsa tdlab/CliffWalking-v0 --episodes 300 --runs 20 --set alpha=0.5 --run-dir runs/s
+    tdlab plot runs/q runs/s --out cliff.png
+    tdlab train --resume runs/q
+    tdlab eval runs/q --episodes 100 --json
+    tdlab train ucb tdlab/Bandit-v0 --runs 2000 --steps 1000
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
+import logging
 import math
 import os
 import re
 import sys
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from typing import Any
 
 import numpy as np
 
-from tdlab.errors import ConfigError, TdlabError, UnknownNameError, suggest
+from tdlab.errors import ConfigError, TdlabError, suggest
+from tdlab.run import envs as _envs
+from tdlab.run.config import parse_value
+from tdlab.run.envs import make_env, tdlab_ids, time_limit_of, toy_text_ids
 
 #: Gymnasium's toy-text environments that publish an exact transition table.
 #: Taxi's version is looked up in the installed Gymnasium (see :func:`toy_text_ids`).
@@ -137,34 +151,133 @@ def build_parser() -> argparse.ArgumentParser:
         "--json", action="store_true", help="print one JSON object instead of tables"
     )
     p_solve.set_defaults(func=cmd_solve)
+    _add_run_commands(sub)
     return parser
 
 
-def parse_value(raw: str) -> Any:
-    """A ``--set`` value: a JSON or TOML literal when it parses as one, else the string.
+def _add_run_commands(sub: Any) -> None:
+    """The ``algos``, ``train``, ``eval`` and ``plot`` subcommands."""
+    p_algos = sub.add_parser(
+        "algos",
+        help="list the algorithms train accepts",
+        description="List the registered algorithms with their family and a one-line summary.",
+    )
+    p_algos.add_argument("--json", action="store_true", help="print one JSON object")
+    p_algos.set_defaults(func=cmd_algos)
 
-    >>> parse_value("0.2"), parse_value("true"), parse_value("[0,0,1]"), parse_value("cliff")
-    (0.2, True, [0, 0, 1], 'cliff')
-    >>> parse_value("'4x3'"), parse_value("null") is None
-    ('4x3', True)
-    """
-    text = raw.strip()
-    try:
-        return json.loads(text)
-    except ValueError:
-        pass
-    try:
-        import tomllib
-    except ModuleNotFoundError:  # Python 3.10
-        import tomli as tomllib  # type: ignore[no-redef]
-    try:
-        value = tomllib.loads(f"v = {text}")["v"]
-    except (tomllib.TOMLDecodeError, KeyError):
-        return raw
-    # TOML dates and times are not values any tdlab option takes.
-    if isinstance(value, (bool, int, float, str, list, dict)):
-        return value
-    return raw
+    p_train = sub.add_parser(
+        "train",
+        help="train an agent into a run directory (metrics, evals, checkpoints, plots)",
+        description="Train ALGO on ENV_ID and write a run directory: config.toml, "
+        "metrics.csv, eval.csv, checkpoints/, plots/ and summary.json.",
+        epilog=(
+            "--set KEY=VALUE (repeatable): KEY=VALUE sets a hyperparameter (alpha, gamma, "
+            "epsilon, schedule_unit, q_init, c, ...; schedules like epsilon=exp:1:0.99:0.01), "
+            "env.KEY=VALUE an environment kwarg (env.map=cliff, env.slip=0.1). Values are read "
+            "as JSON/TOML literals when they parse. --config FILE takes a run's config.toml "
+            "(explicit flags override it, --set overrides both). --resume DIR continues a run "
+            "from its last checkpoint to the same target (ALGO and ENV_ID may be left out)."
+        ),
+    )
+    p_train.add_argument("algo", nargs="?", metavar="ALGO", help="algorithm (tdlab algos)")
+    p_train.add_argument("env_id", nargs="?", metavar="ENV_ID", help="a Gymnasium id")
+    target = p_train.add_mutually_exclusive_group()
+    target.add_argument("--steps", type=int, default=None, metavar="N", help="steps per run")
+    target.add_argument(
+        "--episodes", type=int, default=None, metavar="N", help="episodes per run (default 500)"
+    )
+    p_train.add_argument("--seed", type=int, default=None, metavar="S", help="seed (default 0)")
+    p_train.add_argument(
+        "--runs", type=int, default=None, metavar="N", help="independent runs (default 1)"
+    )
+    p_train.add_argument(
+        "--num-envs",
+        type=int,
+        default=None,
+        metavar="N",
+        help="parallel envs per run (deep agents; tabular and bandit agents take 1)",
+    )
+    p_train.add_argument("--config", default=None, metavar="FILE.toml", help="a run config")
+    p_train.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="a hyperparameter, or env.KEY=VALUE an env kwarg (see below)",
+    )
+    p_train.add_argument("--run-dir", default=None, metavar="DIR", help="where to write the run")
+    p_train.add_argument("--resume", default=None, metavar="DIR", help="continue a run")
+    p_train.add_argument(
+        "--target-return",
+        type=float,
+        default=None,
+        metavar="R",
+        help="stop at the first evaluation whose mean return is >= R",
+    )
+    p_train.add_argument(
+        "--eval-freq", type=int, default=None, metavar="STEPS", help="evaluate every STEPS steps"
+    )
+    p_train.add_argument(
+        "--eval-episodes",
+        type=int,
+        default=None,
+        metavar="N",
+        help="greedy episodes per run and evaluation (default 10)",
+    )
+    p_train.add_argument(
+        "--checkpoint-every",
+        type=int,
+        default=None,
+        metavar="STEPS",
+        help="checkpoint every STEPS steps (default about 10 per run, and at every evaluation)",
+    )
+    p_train.add_argument(
+        "--no-plots", action="store_true", help="skip plots/ (tdlab plot DIR draws them later)"
+    )
+    p_train.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    p_train.set_defaults(func=cmd_train)
+
+    p_eval = sub.add_parser(
+        "eval",
+        help="score a run's saved greedy policies",
+        description="Run N deterministic (greedy) episodes of every run's saved policy and "
+        "report the mean and standard deviation of the return.",
+    )
+    p_eval.add_argument("run_dir", metavar="RUN_DIR")
+    p_eval.add_argument(
+        "--episodes",
+        type=int,
+        default=None,
+        metavar="N",
+        help="episodes per run (default: the run's)",
+    )
+    p_eval.add_argument(
+        "--checkpoint", choices=("last", "best"), default="last", help="which checkpoint"
+    )
+    p_eval.add_argument("--seed", type=int, default=None, metavar="S", help="evaluation seed")
+    p_eval.add_argument("--video", default=None, metavar="FILE", help="(not supported yet)")
+    p_eval.add_argument("--json", action="store_true", help="print one JSON object")
+    p_eval.set_defaults(func=cmd_eval)
+
+    p_plot = sub.add_parser(
+        "plot",
+        help="draw the learning curves of one or more runs",
+        description="Draw the learning curves of run directories, overlaid and labelled by "
+        "algorithm (mean over runs with a 95%% band).",
+    )
+    p_plot.add_argument("run_dirs", nargs="+", metavar="RUN_DIR")
+    p_plot.add_argument(
+        "--out",
+        default=None,
+        metavar="FILE",
+        help="output PNG (default: RUN_DIR/plots/learning_curve.png for one run, "
+        "learning_curves.png for several)",
+    )
+    p_plot.add_argument(
+        "--smooth", type=int, default=None, metavar="W", help="moving-average window"
+    )
+    p_plot.add_argument("--json", action="store_true", help="print one JSON object")
+    p_plot.set_defaults(func=cmd_plot)
 
 
 def parse_sets(items: Sequence[str]) -> tuple[dict[str, Any], dict[str, Any]]:
@@ -225,129 +338,12 @@ def _typed(key: str, value: Any, kind: type) -> Any:
 
 
 # ---------------------------------------------------------------------- environments
-def _gym() -> Any:
-    import gymnasium as gym
-
-    import tdlab.envs  # noqa: F401  (registers the tdlab/... ids)
-
-    return gym
-
-
-def tdlab_ids() -> list[str]:
-    """The ids tdlab registers with Gymnasium."""
-    gym = _gym()
-    import tdlab.envs as envs
-
-    ids = getattr(envs, "TDLAB_ENV_IDS", None)
-    if ids is None:
-        ids = [k for k in gym.registry if k.startswith("tdlab/")]
-    return list(ids)
-
-
-def toy_text_ids() -> list[str]:
-    """Gymnasium's toy-text ids that ``solve`` accepts, as registered in this Gymnasium."""
-    gym = _gym()
-    ids = [k for k in ("FrozenLake-v1", "FrozenLake8x8-v1", "CliffWalking-v1") if k in gym.registry]
-    taxis = [(int(m.group(1)), k) for k in gym.registry if (m := re.fullmatch(r"Taxi-v(\d+)", k))]
-    if taxis:
-        ids.append(max(taxis)[1])
-    return ids
-
-
-def _unknown_env(env_id: str) -> UnknownNameError:
-    gym = _gym()
-    known = [*tdlab_ids(), *toy_text_ids()]
-    everything = [*known, *(k for k in gym.registry if k not in known)]
-    lower = {k.lower(): k for k in everything}
-    if env_id.lower() in lower:
-        hint = f" Did you mean '{lower[env_id.lower()]}'?"
-    elif f"tdlab/{env_id}" in gym.registry:
-        hint = f" Did you mean 'tdlab/{env_id}'?"
-    else:
-        hint = suggest(env_id, known) or suggest(env_id, everything)
-    return UnknownNameError(
-        f"unknown environment {env_id!r}.{hint} Run `tdlab envs` to list the environments "
-        f"`tdlab solve` accepts."
-    )
-
-
-def _accepted_kwargs(env_id: str) -> list[str]:
-    """The keyword arguments of an env's constructor (empty if unknown)."""
-    import inspect
-
-    gym = _gym()
-    try:
-        spec = gym.spec(env_id)
-        creator = spec.entry_point
-        if isinstance(creator, str):
-            from gymnasium.envs.registration import load_env_creator
-
-            creator = load_env_creator(creator)
-        params = inspect.signature(creator).parameters.values()
-    except Exception:  # a best-effort hint; the error itself is raised by the caller
-        return []
-    kinds = (inspect.Parameter.POSITIONAL_OR_KEYWORD, inspect.Parameter.KEYWORD_ONLY)
-    return [p.name for p in params if p.kind in kinds and p.name != "self"]
-
-
-def make_env(env_id: str, env_kwargs: dict[str, Any] | None = None) -> Any:
-    """``gymnasium.make(env_id, **env_kwargs)`` with one-sentence errors.
-
-    Raises:
-        UnknownNameError: for an id Gymnasium does not know (with a suggestion).
-        ConfigError: for a kwarg the env does not take or a value it rejects.
-    """
-    gym = _gym()
-    kwargs = dict(env_kwargs or {})
-    if ":" not in env_id and env_id not in gym.registry:
-        raise _unknown_env(env_id)
-    try:
-        return gym.make(env_id, **kwargs)
-    except TdlabError as e:
-        raise type(e)(f"{env_id}: {_first_line(e)}") from e
-    except TypeError as e:
-        m = re.search(r"unexpected keyword argument '([^']+)'", str(e))
-        if m is None:
-            raise ConfigError(
-                f"cannot make {env_id} with {_kwargs_text(kwargs)}: {_first_line(e)}"
-            ) from e
-        bad = m.group(1)
-        accepted = [k for k in _accepted_kwargs(env_id) if k != "render_mode"]
-        takes = f"; it takes {', '.join(accepted)}" if accepted else ""
-        raise ConfigError(
-            f"{env_id} has no keyword argument {bad!r} (from --set env.{bad}=...){takes}."
-            f"{suggest(bad, accepted)}"
-        ) from e
-    except gym.error.Error as e:
-        raise UnknownNameError(_first_line(e)) from e
-    except (ValueError, KeyError, AssertionError) as e:
-        what = f"{type(e).__name__} {e}" if isinstance(e, KeyError) else _first_line(e)
-        raise ConfigError(f"cannot make {env_id} with {_kwargs_text(kwargs)}: {what}.") from e
-    except ModuleNotFoundError as e:
-        raise UnknownNameError(
-            f"cannot import the module of {env_id!r}: {str(e).rstrip('.')}."
-        ) from e
-
-
-def _kwargs_text(kwargs: dict[str, Any]) -> str:
-    return ", ".join(f"{k}={v!r}" for k, v in kwargs.items()) or "no kwargs"
-
-
-def _first_line(e: BaseException) -> str:
-    text = str(e).strip().splitlines()
-    return text[0] if text else type(e).__name__
-
-
-def time_limit_of(env: Any) -> int | None:
-    """The ``TimeLimit`` of a made env (its episodes' most steps), or None."""
-    spec_limit = getattr(getattr(env, "spec", None), "max_episode_steps", None)
-    e = env
-    while e is not None:
-        steps = getattr(e, "_max_episode_steps", None)
-        if type(e).__name__ == "TimeLimit" and steps is not None:
-            return int(steps)
-        e = getattr(e, "env", None)
-    return int(spec_limit) if spec_limit is not None else None
+# make_env and its helpers live in tdlab.run.envs (the harness needs them too).
+_gym = _envs._gym
+_unknown_env = _envs.unknown_env
+_accepted_kwargs = _envs.accepted_kwargs
+_kwargs_text = _envs.kwargs_text
+_first_line = _envs.first_line
 
 
 # ---------------------------------------------------------------------- envs
@@ -398,7 +394,8 @@ def cmd_envs(args: argparse.Namespace) -> int:
     from rich.markup import escape
     from rich.table import Table
 
-    console = Console(file=sys.stdout, highlight=False)
+    # A pipe gets rich's 80 columns by default, which folds the descriptions.
+    console = Console(file=sys.stdout, highlight=False, width=None if sys.stdout.isatty() else 120)
     for title, rows in (
         ("tdlab environments", ours),
         ("Gymnasium toy-text environments `tdlab solve` accepts", theirs),
@@ -609,6 +606,273 @@ def cmd_solve(args: argparse.Namespace) -> int:
     console.print(display.summary_line(info), soft_wrap=True)
     if plot_path is not None:
         console.print(f"plot written to {plot_path}")
+    return 0
+
+
+# ---------------------------------------------------------------------- train, eval, plot
+class _StderrHandler(logging.Handler):
+    """Harness notes as ``tdlab: note: ...`` lines on the current sys.stderr."""
+
+    def emit(self, record: logging.LogRecord) -> None:
+        kind = "warning" if record.levelno >= logging.WARNING else "note"
+        print(f"tdlab: {kind}: {record.getMessage()}", file=sys.stderr)
+
+
+@contextlib.contextmanager
+def _log_to_stderr() -> Iterator[None]:
+    """Show the harness's notes on stderr for the length of one command."""
+    logger = logging.getLogger("tdlab.run")
+    handler = _StderrHandler()
+    saved = (logger.level, logger.propagate)
+    logger.addHandler(handler)
+    logger.setLevel(logging.INFO)
+    logger.propagate = False
+    try:
+        yield
+    finally:
+        logger.removeHandler(handler)
+        logger.setLevel(saved[0])
+        logger.propagate = saved[1]
+
+
+def _positive(flag: str, value: int | None) -> None:
+    if value is not None and value < 1:
+        raise ConfigError(f"{flag} must be a positive integer, got {value}.")
+
+
+def cmd_algos(args: argparse.Namespace) -> int:
+    """``tdlab algos``: the registered algorithms."""
+    import importlib.util
+
+    from tdlab.agents import ALGORITHMS
+
+    rows = []
+    for info in ALGORITHMS.values():
+        try:
+            available = importlib.util.find_spec(info.module) is not None
+        except ModuleNotFoundError:
+            available = False
+        rows.append(
+            {
+                "name": info.name,
+                "family": info.family,
+                "summary": info.summary,
+                "module": info.module,
+                "available": available,
+            }
+        )
+    if args.json:
+        _print_json({"algorithms": rows})
+        return 0
+    from rich import box
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(
+        title="tdlab algorithms", header_style="bold", title_justify="left", box=box.SIMPLE_HEAD
+    )
+    for col in ("name", "family", "summary"):
+        table.add_column(col, no_wrap=col != "summary")
+    for row in rows:
+        style = "" if row["available"] else "dim"
+        summary = row["summary"] + ("" if row["available"] else " (not installed yet)")
+        table.add_row(row["name"], row["family"], summary, style=style)
+    from tdlab import display
+
+    console = Console(file=sys.stdout, highlight=False)
+    display.print_wide(console, table)
+    console.print("Train one: tdlab train ALGO ENV_ID  (tdlab train --help for options)")
+    return 0
+
+
+def cmd_train(args: argparse.Namespace) -> int:
+    """``tdlab train``: the harness (:func:`tdlab.run.train`) and its summary."""
+    from tdlab.run.harness import train
+
+    for flag in ("steps", "episodes", "runs", "eval_freq", "eval_episodes", "checkpoint_every"):
+        _positive("--" + flag.replace("_", "-"), getattr(args, flag))
+    if args.seed is not None and args.seed < 0:
+        raise ConfigError(f"--seed must be an integer >= 0, got {args.seed}.")
+    if args.num_envs is not None and args.num_envs != 1:
+        raise ConfigError(
+            f"--num-envs {args.num_envs}: tabular and bandit agents learn --runs R independent "
+            f"runs at once instead of parallel envs; --num-envs applies to deep agents."
+        )
+    if args.target_return is not None and not math.isfinite(args.target_return):
+        raise ConfigError(f"--target-return must be a finite number, got {args.target_return}.")
+    if args.resume is None and (args.algo is None or args.env_id is None):
+        if args.config is None:
+            raise ConfigError(
+                "train needs ALGO and ENV_ID (e.g. tdlab train q-learning tdlab/CliffWalking-v0), "
+                "a --config FILE, or --resume DIR."
+            )
+    with _log_to_stderr():
+        summary = train(
+            args.algo,
+            args.env_id,
+            steps=args.steps,
+            episodes=args.episodes,
+            seed=args.seed,
+            runs=args.runs,
+            config=args.config,
+            overrides=list(args.set),
+            run_dir=args.run_dir,
+            resume=args.resume,
+            target_return=args.target_return,
+            eval_freq=args.eval_freq,
+            eval_episodes=args.eval_episodes,
+            checkpoint_every=args.checkpoint_every,
+            progress=False if args.json else None,
+            plots=not args.no_plots,
+        )
+    if args.json:
+        _print_json(summary)
+        return 0
+    _print_lines(_summary_lines(summary))
+    return 0
+
+
+def _fmt(x: float | None, digits: int = 4) -> str:
+    return "n/a" if x is None else f"{x:.{digits}g}"
+
+
+def _summary_lines(s: dict[str, Any]) -> list[tuple[str, str]]:
+    runs = s["runs"]
+    head = f"{s['runs']} run{'s' if runs != 1 else ''}, {s['steps']:,} steps per run"
+    if s.get("episodes") is not None:
+        head += f", {s['episodes_per_run']:g} episodes per run"
+    lines = [("", f"{s['algo']} on {s['env']}: {head}")]
+    fe = s.get("final_eval")
+    if fe is not None:
+        per = fe["episodes"] // max(runs, 1)
+        text = (
+            f"return {_fmt(fe['mean'])} ± {_fmt(fe['std'])} over {fe['episodes']} greedy "
+            f"episodes ({per} per run)"
+        )
+        if fe.get("truncated"):
+            text += f"; {fe['truncated']} did not end and were cut"
+        lines.append(("final eval", text))
+    if s.get("target_return") is not None:
+        if s.get("steps_to_target") is not None:
+            text = (
+                f"{s['target_return']:g} reached at step {s['steps_to_target']:,} after "
+                f"{s['time_to_target_s']:.3g} s of training"
+            )
+        else:
+            text = f"{s['target_return']:g} not reached"
+        lines.append(("target", text))
+    ex = s.get("exact")
+    if ex is not None and "rms_error" in ex:
+        text = (
+            f"RMS error of V {_fmt(ex['rms_error'])} (mean over runs); start value "
+            f"{_fmt(ex['estimated_start_value'])} learned, {_fmt(ex['true_start_value'])} true (DP)"
+        )
+        lines.append(("exact", text))
+    elif ex is not None:
+        proper = runs - ex["runs_improper"]
+        over = "mean over runs" if not ex["runs_improper"] else f"mean over the {proper} that end"
+        text = f"greedy start value {_fmt(ex['greedy_start_value'])} ({over})"
+        text += f", optimal {_fmt(ex['optimal_start_value'])} (DP, gamma {ex['gamma']:g}); "
+        text += f"{ex['runs_optimal']} of {runs} run{'s' if runs != 1 else ''} optimal"
+        if ex["runs_improper"]:
+            text += f", {ex['runs_improper']} never reach a terminal state"
+        lines.append(("exact", text))
+    b = s.get("bandit")
+    if b is not None:
+        text = f"mean reward {_fmt(b['mean_reward'])} per step; last 10%: {_fmt(b['final_mean_reward'])}"
+        if b.get("final_optimal_fraction") is not None:
+            text += f", optimal action {100 * b['final_optimal_fraction']:.1f}%"
+        if b.get("regret") is not None:
+            text += f"; regret {_fmt(b['regret'])}"
+        lines.append(("reward", text))
+    lines.append(
+        ("time", f"train {s['train_s']:.3g} s, eval {s['eval_s']:.3g} s, wall {s['wall_s']:.3g} s")
+    )
+    lines.append(("run dir", str(s["run_dir"])))
+    return lines
+
+
+def _print_lines(lines: list[tuple[str, str]]) -> None:
+    """A headline, then ``key  value`` lines aligned (plain text: pipes and logs stay readable)."""
+    print(lines[0][1])
+    width = max((len(k) for k, _ in lines[1:]), default=0)
+    for key, value in lines[1:]:
+        print(f"  {key:<{width}}  {value}")
+
+
+def cmd_eval(args: argparse.Namespace) -> int:
+    """``tdlab eval``: greedy episodes of a saved run."""
+    from tdlab.run.harness import evaluate_run
+
+    if args.video is not None:
+        raise ConfigError(
+            "--video is not supported for tabular runs yet; drop it (tdlab eval RUN_DIR "
+            "[--episodes N] scores the saved policy)."
+        )
+    _positive("--episodes", args.episodes)
+    if args.seed is not None and args.seed < 0:
+        raise ConfigError(f"--seed must be an integer >= 0, got {args.seed}.")
+    with _log_to_stderr():
+        out = evaluate_run(args.run_dir, args.episodes, args.checkpoint, args.seed)
+    if args.json:
+        _print_json(out)
+        return 0
+    runs = out["runs"]
+    text = (
+        f"return {_fmt(out['mean'])} ± {_fmt(out['std'])} over {out['episodes']} greedy episodes "
+        f"({out['episodes_per_run']} per run × {runs} run{'s' if runs != 1 else ''})"
+    )
+    if out["truncated"]:
+        text += f"; {out['truncated']} did not end and were cut"
+    _print_lines(
+        [
+            (
+                "",
+                f"{out['algo']} on {out['env']}, step {out['step']:,} "
+                f"(checkpoints/{out['checkpoint']}.npz)",
+            ),
+            ("eval", text),
+            ("time", f"{out['eval_s']:.3g} s"),
+        ]
+    )
+    return 0
+
+
+def cmd_plot(args: argparse.Namespace) -> int:
+    """``tdlab plot``: learning curves of one or more run directories."""
+    from pathlib import Path
+
+    from tdlab.run.plotting import plot_runs
+
+    _positive("--smooth", args.smooth)
+    dirs = [Path(d) for d in args.run_dirs]
+    if args.out is not None:
+        out = Path(args.out)
+    elif len(dirs) == 1:
+        out = dirs[0] / "plots" / "learning_curve.png"
+    else:
+        out = Path("learning_curves.png")
+    try:
+        path, runs = plot_runs(dirs, out, smooth=args.smooth)
+    except OSError as e:
+        raise ConfigError(f"cannot write the plot to {out}: {e.strerror or e}.") from e
+    if args.json:
+        _print_json(
+            {
+                "plot": str(path),
+                "runs": [
+                    {
+                        "run_dir": str(r.path),
+                        "algo": r.config.algo,
+                        "env": r.config.env,
+                        "kind": r.kind,
+                    }
+                    for r in runs
+                ],
+            }
+        )
+        return 0
+    print(f"plot written to {path}")
     return 0
 
 

@@ -1,4 +1,4 @@
-"""PNG pictures of DP results: a grid world's value map and a bar chart of V.
+"""PNG pictures: value maps and bar charts of V, learning curves, bandit curves, schedules.
 
 matplotlib is imported inside the functions (``import tdlab`` stays light) and
 figures are drawn with the object-oriented :class:`matplotlib.figure.Figure`
@@ -155,25 +155,60 @@ def _draw_value_map(
     names: Sequence[str],
     terminal: np.ndarray | None,
 ) -> Path:
-    from matplotlib import colormaps
+    width, height = _map_size(info)
+    fig = _figure(width, height)
+    ax = fig.add_subplot(1, 1, 1)
+    _value_axis(fig, ax, V, policy, info, names, terminal, title, _value_range([V], info))
+    return save_figure(fig, path)
 
+
+def _map_size(info: GridInfo) -> tuple[float, float]:
     nr, nc = info.n_rows, info.n_cols
-    chars = np.array([list(row) for row in info.grid], dtype="<U1")
-    values = np.full((nr, nc), np.nan)
-    values[info.cells[:, 0], info.cells[:, 1]] = V
-    marked = np.isin(chars, list(_MARK_COLORS))
-    shown = np.ma.masked_where(marked | ~np.isfinite(values), values)
-
     scale = 0.9 if nr * nc <= _MAX_TEXT_CELLS else max(6.0 / max(nr, nc), 0.02)
     width = float(np.clip(nc * scale + 1.6, 4.0, 14.0))
     height = float(np.clip(nr * scale + 0.8, 3.0, 14.0))
-    fig = _figure(width, height)
-    ax = fig.add_subplot(1, 1, 1)
-    cmap = colormaps["viridis"].with_extremes(bad=(0.35, 0.35, 0.35, 1.0))
-    finite = values[~marked & np.isfinite(values)]
-    vmin, vmax = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 1.0)
+    return width, height
+
+
+def _map_chars(info: GridInfo) -> tuple[np.ndarray, np.ndarray]:
+    chars = np.array([list(row) for row in info.grid], dtype="<U1")
+    return chars, np.isin(chars, list(_MARK_COLORS))
+
+
+def _value_range(Vs: Sequence[np.ndarray], info: GridInfo) -> tuple[float, float]:
+    """One color scale for every panel: min and max of the values of plain cells."""
+    chars, _ = _map_chars(info)
+    cell_chars = chars[info.cells[:, 0], info.cells[:, 1]]
+    free = ~np.isin(cell_chars, list(_MARK_COLORS))
+    vals = np.concatenate([np.asarray(V, dtype=float)[free] for V in Vs])
+    vals = vals[np.isfinite(vals)]
+    vmin, vmax = (float(vals.min()), float(vals.max())) if vals.size else (0.0, 1.0)
     if vmin == vmax:
         vmin, vmax = vmin - 1.0, vmax + 1.0
+    return vmin, vmax
+
+
+def _value_axis(
+    fig: Any,
+    ax: Any,
+    V: np.ndarray,
+    policy: np.ndarray,
+    info: GridInfo,
+    names: Sequence[str],
+    terminal: np.ndarray | None,
+    title: str | None,
+    vrange: tuple[float, float],
+) -> None:
+    """Draw one value map (heatmap, marks, values, greedy arrows) into ``ax``."""
+    from matplotlib import colormaps
+
+    nr, nc = info.n_rows, info.n_cols
+    chars, marked = _map_chars(info)
+    values = np.full((nr, nc), np.nan)
+    values[info.cells[:, 0], info.cells[:, 1]] = V
+    shown = np.ma.masked_where(marked | ~np.isfinite(values), values)
+    cmap = colormaps["viridis"].with_extremes(bad=(0.35, 0.35, 0.35, 1.0))
+    vmin, vmax = vrange
     im = ax.imshow(shown, cmap=cmap, vmin=vmin, vmax=vmax, interpolation="nearest")
     overlay = np.zeros((nr, nc, 4))
     for ch, color in _MARK_COLORS.items():
@@ -228,6 +263,49 @@ def _draw_value_map(
     ax.set_ylim(nr - 0.5, -0.5)
     if title:
         ax.set_title(title)
+
+
+def plot_value_maps(
+    panels: Sequence[tuple[np.ndarray, np.ndarray, str]],
+    env_or_grid: Any,
+    path: str | os.PathLike[str],
+    title: str | None = None,
+    action_names: Sequence[str] | None = None,
+    terminal: np.ndarray | None = None,
+) -> Path:
+    """Several value maps of one grid side by side, on one color scale.
+
+    Args:
+        panels: ``(V, policy, title)`` per panel, e.g. the learned values next
+            to the DP optimum.
+        env_or_grid: the environment or a :class:`~tdlab.gridinfo.GridInfo`.
+        path: where to write the picture.
+        title: the figure title.
+        action_names: names of the actions (arrows follow their directions).
+        terminal: boolean mask of terminal states.
+
+    Returns:
+        The written path.
+    """
+    if not panels:
+        raise ConfigError("plot_value_maps needs at least one (V, policy, title) panel.")
+    n_states = len(panels[0][0])
+    info = grid_info(env_or_grid, n_states)
+    if info is None:
+        raise ConfigError(f"plot_value_maps needs a grid world with {n_states} states.")
+    pols = [np.asarray(p, dtype=np.int64) for _, p, _ in panels]
+    names = list(action_names) if action_names is not None else None
+    if names is None:
+        names = _guess_action_names(env_or_grid, int(max(p.max(initial=0) for p in pols)) + 1)
+    Vs = [np.asarray(V, dtype=float) for V, _, _ in panels]
+    width, height = _map_size(info)
+    fig = _figure(width * len(panels), height + (0.4 if title else 0.0))
+    vrange = _value_range(Vs, info)
+    for k, (V, pol, (_, _, sub)) in enumerate(zip(Vs, pols, panels, strict=True)):
+        ax = fig.add_subplot(1, len(panels), k + 1)
+        _value_axis(fig, ax, V, pol, info, names, terminal, sub, vrange)
+    if title:
+        fig.suptitle(title)
     return save_figure(fig, path)
 
 
@@ -298,4 +376,238 @@ def plot_values_bar(
         ax.legend(handles=handles, title="greedy action", fontsize=8, loc="best")
     if title:
         ax.set_title(title)
+    return save_figure(fig, path)
+
+
+# ---------------------------------------------------------------------- learning curves
+def smooth_runs(M: np.ndarray, window: int) -> np.ndarray:
+    """Trailing moving average of each row of ``M`` over ``window`` columns, NaN-aware.
+
+    Column ``j`` becomes the mean of the finite entries among columns
+    ``j - window + 1 .. j`` (fewer at the start), NaN where there are none.
+
+    >>> smooth_runs(np.array([[1.0, 3.0, 5.0, np.nan]]), 2).tolist()
+    [[1.0, 2.0, 4.0, 5.0]]
+    """
+    M = np.asarray(M, dtype=float)
+    w = int(window)
+    if w <= 1 or M.shape[-1] == 0:
+        return M.copy()
+    ok = np.isfinite(M)
+    csum = np.cumsum(np.where(ok, M, 0.0), axis=-1)
+    ccnt = np.cumsum(ok, axis=-1)
+    pad = np.zeros(M.shape[:-1] + (1,))
+    csum = np.concatenate([pad, csum], axis=-1)
+    ccnt = np.concatenate([pad, ccnt], axis=-1)
+    hi = np.arange(1, M.shape[-1] + 1)
+    lo = np.maximum(hi - w, 0)
+    s = csum[..., hi] - csum[..., lo]
+    c = ccnt[..., hi] - ccnt[..., lo]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(c > 0, s / np.maximum(c, 1), np.nan)
+
+
+def mean_ci(M: np.ndarray, z: float = 1.96) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Mean over runs (rows) of every column and the half-width of its 95% confidence band.
+
+    Returns ``(mean, half_width, n)`` with ``n`` the runs with a finite value in
+    the column; the band is ``z * std / sqrt(n)`` (0 where ``n < 2``).
+
+    >>> m, h, n = mean_ci(np.array([[1.0, 2.0], [3.0, np.nan]]))
+    >>> m.tolist(), n.tolist(), float(h[1])
+    ([2.0, 2.0], [2, 1], 0.0)
+    """
+    M = np.asarray(M, dtype=float)
+    ok = np.isfinite(M)
+    n = ok.sum(axis=0)
+    vals = np.where(ok, M, 0.0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mean = np.where(n > 0, vals.sum(axis=0) / np.maximum(n, 1), np.nan)
+        dev = np.where(ok, M - mean, 0.0)
+        var = (dev**2).sum(axis=0) / np.maximum(n - 1, 1)
+        half = np.where(n >= 2, z * np.sqrt(var) / np.sqrt(np.maximum(n, 1)), 0.0)
+    return mean, half, n
+
+
+def auto_smooth(episodes: int) -> int:
+    """The default smoothing window: about 1/50 of the episodes (1 for short runs)."""
+    return max(1, int(episodes) // 50)
+
+
+def _thin(x: np.ndarray, *ys: np.ndarray, most: int = 2000) -> tuple[np.ndarray, ...]:
+    """Every k-th point so a curve has at most ``most`` points (the band stays faithful)."""
+    if x.size <= most:
+        return (x, *ys)
+    idx = np.unique(np.linspace(0, x.size - 1, most).astype(int))
+    return (x[idx], *(y[idx] for y in ys))
+
+
+def plot_learning_curves(
+    curves: Sequence[dict[str, Any]],
+    path: str | os.PathLike[str],
+    smooth: int | None = None,
+    title: str | None = None,
+) -> Path:
+    """Return and episode length per episode, mean over runs with a 95% band, one line per curve.
+
+    Each run's curve is first smoothed by a trailing moving average of
+    ``smooth`` episodes, then averaged over runs. Episodes beyond those that
+    every run finished are left out (a few fast runs would bias the mean).
+
+    Args:
+        curves: dicts with ``label`` and ``returns``, an ``(R, E)`` matrix
+            (NaN where a run has fewer episodes), and optionally ``lengths`` of
+            the same shape (drawn in a second panel).
+        path: where to write the picture.
+        smooth: the window in episodes (default :func:`auto_smooth`).
+        title: the figure title.
+
+    Returns:
+        The written path.
+    """
+    if not curves:
+        raise ConfigError("plot_learning_curves needs at least one curve.")
+    has_len = any(c.get("lengths") is not None for c in curves)
+    fig = _figure(7.5, 6.5 if has_len else 4.0)
+    ax_r = fig.add_subplot(2 if has_len else 1, 1, 1)
+    ax_l = fig.add_subplot(2, 1, 2, sharex=ax_r) if has_len else None
+    windows = []
+    late: dict[int, list[np.ndarray]] = {}  # per axis: band edges after the first 10% of episodes
+    full: dict[int, list[np.ndarray]] = {}
+    for k, c in enumerate(curves):
+        color = f"C{k % 10}"
+        R = np.asarray(c["returns"], dtype=float)
+        done = np.isfinite(R).sum(axis=1)
+        E = int(done.min()) if done.size and done.min() > 0 else R.shape[1]
+        w = auto_smooth(E) if smooth is None else max(1, int(smooth))
+        windows.append(w)
+        panels = [(ax_r, R)]
+        if ax_l is not None and c.get("lengths") is not None:
+            panels.append((ax_l, np.asarray(c["lengths"], dtype=float)))
+        for ax, M in panels:
+            mean, half, _ = mean_ci(smooth_runs(M[:, :E], w))
+            x = np.arange(1, mean.size + 1)
+            x, mean, half = _thin(x, mean, half)
+            runs = M.shape[0]
+            label = f"{c['label']} ({runs} run{'s' if runs != 1 else ''})" if ax is ax_r else None
+            ax.plot(x, mean, color=color, linewidth=1.4, label=label)
+            if runs > 1:
+                ax.fill_between(x, mean - half, mean + half, color=color, alpha=0.2, linewidth=0)
+            band = np.concatenate([mean - half, mean + half])
+            full.setdefault(id(ax), []).append(band)
+            cut = x >= max(2, 0.1 * x[-1]) if x.size else x
+            late.setdefault(id(ax), []).append(
+                np.concatenate([(mean - half)[cut], (mean + half)[cut]])
+            )
+    smooth_txt = (
+        f"smoothed over {windows[0]} episodes"
+        if len(set(windows)) == 1
+        else "smoothed over " + "/".join(map(str, windows)) + " episodes"
+    )
+    for ax in (ax_r, ax_l):
+        if ax is not None and id(ax) in late:
+            _clip_early(ax, np.concatenate(full[id(ax)]), np.concatenate(late[id(ax)]))
+    ax_r.set_ylabel("return per episode")
+    ax_r.set_title(
+        (title + "\n" if title else "") + f"mean over runs, 95% band, {smooth_txt}", fontsize=10
+    )
+    ax_r.legend(fontsize=8, loc="best")
+    ax_r.grid(alpha=0.3)
+    if ax_l is not None:
+        ax_l.set_ylabel("steps per episode")
+        ax_l.grid(alpha=0.3)
+        ax_l.set_xlabel("episode")
+    else:
+        ax_r.set_xlabel("episode")
+    return save_figure(fig, path)
+
+
+def _clip_early(ax: Any, full: np.ndarray, late: np.ndarray) -> None:
+    """Fit the y-range to the later episodes when the first ones are far off that scale.
+
+    Early episodes of a control method are often ten times worse than the rest
+    (the cliff: -2000 against -50), which would flatten the part people compare.
+    """
+    full, late = full[np.isfinite(full)], late[np.isfinite(late)]
+    if not full.size or not late.size:
+        return
+    span_full = float(full.max() - full.min())
+    lo, hi = float(late.min()), float(late.max())
+    span_late = hi - lo
+    if span_late <= 0 or span_full <= 3.0 * span_late:
+        return
+    pad = 0.25 * span_late
+    ax.set_ylim(lo - pad, hi + pad)
+    ax.text(0.01, 0.02, "early episodes off scale", transform=ax.transAxes, fontsize=7, color="0.4")
+
+
+def plot_bandit_curves(
+    curves: Sequence[dict[str, Any]],
+    path: str | os.PathLike[str],
+    smooth: int | None = None,
+    title: str | None = None,
+) -> Path:
+    """Average reward and % optimal action per step (Sutton & Barto Figure 2.2), one line per curve.
+
+    Args:
+        curves: dicts with ``label``, ``step``, ``mean_reward`` and
+            ``optimal_fraction`` (averages over runs, one value per step), and
+            optionally ``runs``.
+        path: where to write the picture.
+        smooth: moving-average window in steps (default 1: none).
+        title: the figure title.
+    """
+    if not curves:
+        raise ConfigError("plot_bandit_curves needs at least one curve.")
+    fig = _figure(7.5, 6.5)
+    ax_r = fig.add_subplot(2, 1, 1)
+    ax_o = fig.add_subplot(2, 1, 2, sharex=ax_r)
+    w = 1 if smooth is None else max(1, int(smooth))
+    for k, c in enumerate(curves):
+        color = f"C{k % 10}"
+        step = np.asarray(c["step"], dtype=float)
+        rew = smooth_runs(np.asarray(c["mean_reward"], dtype=float)[None], w)[0]
+        opt = smooth_runs(np.asarray(c["optimal_fraction"], dtype=float)[None], w)[0] * 100.0
+        x, rew, opt = _thin(step, rew, opt, most=4000)
+        runs = c.get("runs")
+        label = c["label"] + (f" ({runs} runs)" if runs else "")
+        ax_r.plot(x, rew, color=color, linewidth=1.2, label=label)
+        if np.isfinite(opt).any():
+            ax_o.plot(x, opt, color=color, linewidth=1.2)
+    ax_r.set_ylabel("average reward")
+    ax_r.set_title(
+        (title + "\n" if title else "")
+        + "mean over runs"
+        + (f", smoothed over {w} steps" if w > 1 else ""),
+        fontsize=10,
+    )
+    ax_r.legend(fontsize=8, loc="best")
+    ax_r.grid(alpha=0.3)
+    ax_o.set_ylabel("% optimal action")
+    ax_o.set_ylim(0, 100)
+    ax_o.set_xlabel("step")
+    ax_o.grid(alpha=0.3)
+    return save_figure(fig, path)
+
+
+def plot_schedule(
+    x: np.ndarray,
+    y: np.ndarray,
+    path: str | os.PathLike[str],
+    xlabel: str = "episode",
+    ylabel: str = "epsilon",
+    title: str | None = None,
+) -> Path:
+    """A schedule's value (epsilon, alpha, ...) against episodes or steps."""
+    fig = _figure(6.0, 3.2)
+    ax = fig.add_subplot(1, 1, 1)
+    ax.plot(np.asarray(x), np.asarray(y), color="C0", linewidth=1.5)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    # Schedules (epsilon, alpha, temperature) are >= 0: show them against 0.
+    lo, hi = min(0.0, float(np.min(y))), float(np.max(y))
+    ax.set_ylim(lo, hi * 1.15 if hi > 0 else 1.0)
+    ax.grid(alpha=0.3)
+    if title:
+        ax.set_title(title, fontsize=10)
     return save_figure(fig, path)

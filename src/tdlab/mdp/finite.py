@@ -239,9 +239,13 @@ class FiniteMDP:
     def _reward_std(self, std: ArrayLike | None) -> np.ndarray | None:
         if std is None:
             return None
-        arr = np.broadcast_to(np.asarray(std, dtype=float), (self.num_actions, self.num_states)).copy()
+        arr = np.broadcast_to(
+            np.asarray(std, dtype=float), (self.num_actions, self.num_states)
+        ).copy()
         if not np.all(np.isfinite(arr)) or np.any(arr < 0):
-            raise MDPError("reward_std must hold finite, non-negative standard deviations of shape (A, S).")
+            raise MDPError(
+                "reward_std must hold finite, non-negative standard deviations of shape (A, S)."
+            )
         return arr
 
     def _start_distribution(self, start: ArrayLike | None) -> np.ndarray:

@@ -406,18 +406,25 @@ def start_value(mdp: FiniteMDP, policy: np.ndarray) -> float:
         n = idx.size
         col = sp.csr_matrix((np.ones(term.size), (term, np.zeros(term.size, int))), shape=(n, 1))
         aug = sp.bmat([[Gr, col], [None, sp.csr_matrix((1, 1))]], format="csr")
-        back = csgraph.breadth_first_order(aug.T.tocsr(), n, directed=True, return_predecessors=False)
+        back = csgraph.breadth_first_order(
+            aug.T.tocsr(), n, directed=True, return_predecessors=False
+        )
         ok = np.zeros(n + 1, dtype=bool)
         ok[back] = True
         if not ok[:n].all():
             stuck = ~ok[:n]
             if np.all(r_pi[idx][stuck] <= 0) and np.any(r_pi[idx][stuck] < 0):
                 return -np.inf
-            raise MDPError("at gamma = 1 this policy can loop for ever from the start without a cost per step; its value is undefined.")
+            raise MDPError(
+                "at gamma = 1 this policy can loop for ever from the start without a cost per step; its value is undefined."
+            )
     live = idx[~sub_terminal]
     V = np.zeros(S)
     if live.size:
-        M = sp.identity(live.size, format="csc") - mdp.gamma * sp.csr_matrix(P_pi)[live][:, live].tocsc()
+        M = (
+            sp.identity(live.size, format="csc")
+            - mdp.gamma * sp.csr_matrix(P_pi)[live][:, live].tocsc()
+        )
         V[live] = np.atleast_1d(spla.spsolve(M, r_pi[live]))
     return float(mdp.start @ V)
 
@@ -603,7 +610,9 @@ def policy_iteration(
     if tol is not None:
         _check_tol(tol, max_iter)
         if mdp.gamma == 1.0:
-            raise ConfigError("policy-iteration's tol needs gamma < 1 (no contraction bound at gamma 1).")
+            raise ConfigError(
+                "policy-iteration's tol needs gamma < 1 (no contraction bound at gamma 1)."
+            )
     records: list[dict[str, Any]] | None = [] if trace else None
     converged = False
     k = 0

@@ -1,0 +1,223 @@
+"""Deterministic evaluation: greedy episodes of each run's policy, on an env of their own.
+
+Evaluation never touches the training env or its random generators: it
+samples from its own ``np.random.Generator``, derived from the experiment's
+seed and the step being evaluated (:func:`eval_rng`), so an evaluation is a
+pure function of the policy and the step, and a resumed run evaluates to the
+very same numbers.
+
+* With an exact model (every finite env), all ``R * E`` episodes (``E`` per
+  run) run at once, vectorized over copies of the :class:`~tdlab.mdp.FiniteMDP`:
+  one batched draw per step, until every episode has ended.
+* Without one, episodes run one after another on a fresh Gymnasium env.
+
+Episodes stop at the env's time limit, or after :data:`MAX_EVAL_STEPS` steps
+when it has none (a greedy policy can walk in circles for ever); such
+episodes are counted in :attr:`EvalResult.truncated`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+#: Longest evaluation episode on an env without a time limit.
+MAX_EVAL_STEPS = 10_000
+
+#: Mixed into the eval seed so evaluation streams never coincide with training ones.
+_EVAL_STREAM = 0x5EED_E7A1
+
+
+@dataclasses.dataclass
+class EvalResult:
+    """Returns of the evaluation episodes (run-major: run 0's episodes first).
+
+    Attributes:
+        step: the training step evaluated.
+        returns: undiscounted return of every episode, shape ``(R * E,)``.
+        lengths: steps of every episode.
+        truncated: episodes cut at the step cap (not ended by the env).
+        runs: ``R``.
+        seconds: wall time of the evaluation.
+    """
+
+    step: int
+    returns: np.ndarray
+    lengths: np.ndarray
+    truncated: np.ndarray
+    runs: int
+    seconds: float = 0.0
+
+    @property
+    def mean(self) -> float:
+        return float(np.mean(self.returns))
+
+    @property
+    def std(self) -> float:
+        return float(np.std(self.returns))
+
+    @property
+    def episodes(self) -> int:
+        return int(self.returns.size)
+
+    def run_means(self) -> np.ndarray:
+        """Mean return of each run's episodes, shape ``(R,)``."""
+        return self.returns.reshape(self.runs, -1).mean(axis=1)
+
+    def row(self) -> dict[str, Any]:
+        """The eval.csv row (plus the count of truncated episodes)."""
+        return {
+            "step": int(self.step),
+            "mean": self.mean,
+            "std": self.std,
+            "episodes": self.episodes,
+            "truncated": int(self.truncated.sum()),
+        }
+
+
+def eval_rng(seed: int, step: int) -> np.random.Generator:
+    """The generator of the evaluation at ``step`` of the experiment seeded ``seed``."""
+    return np.random.default_rng(np.random.SeedSequence([int(seed), _EVAL_STREAM, int(step)]))
+
+
+def evaluate_model(
+    mdp: Any,
+    policy: np.ndarray,
+    episodes: int,
+    rng: np.random.Generator,
+    max_steps: int = MAX_EVAL_STEPS,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Greedy episodes of ``R`` deterministic policies on a finite MDP, all at once.
+
+    Args:
+        mdp: the :class:`~tdlab.mdp.FiniteMDP`.
+        policy: action per state of each run, shape ``(R, S)``.
+        episodes: episodes per run ``E``.
+        rng: the evaluation's generator.
+        max_steps: episodes still going after this many steps are truncated.
+
+    Returns:
+        ``(returns, lengths, truncated)``, each of shape ``(R * E,)``, run-major.
+    """
+    from tdlab.mdp.finite import sample_start, sample_transitions
+
+    policy = np.asarray(policy, dtype=np.int64)
+    R = policy.shape[0]
+    n = R * int(episodes)
+    run_of = np.repeat(np.arange(R), episodes)
+    s = sample_start(mdp, rng, n)
+    G = np.zeros(n)
+    L = np.zeros(n, dtype=np.int64)
+    active = ~mdp.terminal[s]
+    t = 0
+    while t < max_steps and active.any():
+        idx = np.flatnonzero(active)
+        s2, r = sample_transitions(mdp, s[idx], policy[run_of[idx], s[idx]], rng)
+        G[idx] += r
+        L[idx] += 1
+        s[idx] = s2
+        active[idx] = ~mdp.terminal[s2]
+        t += 1
+    return G, L, active.copy()
+
+
+def evaluate_gym(
+    make_env: Callable[[], Any],
+    act: Callable[[int, Any], int],
+    runs: int,
+    episodes: int,
+    rng: np.random.Generator,
+    max_steps: int = MAX_EVAL_STEPS,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Greedy episodes on a Gymnasium env, one after another.
+
+    Args:
+        make_env: builds the evaluation env (a fresh one, never the training env).
+        act: ``act(run, obs) -> action``, the greedy action of run ``run``.
+        runs: ``R``.
+        episodes: episodes per run ``E``.
+        rng: seeds every episode's ``reset``.
+        max_steps: most steps per episode on top of the env's own time limit.
+
+    Returns:
+        ``(returns, lengths, truncated)``, each of shape ``(R * E,)``, run-major.
+    """
+    n = runs * episodes
+    seeds = rng.integers(0, 2**63 - 1, size=n)
+    G = np.zeros(n)
+    L = np.zeros(n, dtype=np.int64)
+    cut = np.zeros(n, dtype=bool)
+    env = make_env()
+    try:
+        for i in range(n):
+            run = i // episodes
+            obs, _ = env.reset(seed=int(seeds[i]))
+            for _ in range(max_steps):
+                obs, r, term, trunc, _ = env.step(act(run, obs))
+                G[i] += float(r)
+                L[i] += 1
+                if term or trunc:
+                    cut[i] = bool(trunc) and not bool(term)
+                    break
+            else:
+                cut[i] = True
+    finally:
+        env.close()
+    return G, L, cut
+
+
+def evaluate_agent(
+    agent: Any,
+    episodes: int,
+    seed: int,
+    step: int,
+    make_env: Callable[[], Any] | None = None,
+    max_steps: int | None = None,
+) -> EvalResult:
+    """Evaluate every run's greedy policy: ``episodes`` deterministic episodes each.
+
+    Tabular agents are scored on their greedy table (ties to the lowest
+    action); with an exact model all episodes run vectorized. Other agents
+    act through ``agent.act(obs, deterministic=True)``.
+
+    Args:
+        agent: the learner.
+        episodes: episodes per run.
+        seed: the experiment's seed.
+        step: the training step being evaluated (with ``seed``, it seeds the evaluation).
+        make_env: builds a fresh evaluation env (default: ``gymnasium.make`` of the agent's spec).
+        max_steps: step cap per episode (default: the time limit, at most :data:`MAX_EVAL_STEPS`).
+    """
+    from tdlab.tabular.core import time_limit
+
+    t0 = time.perf_counter()
+    rng = eval_rng(seed, step)
+    runs = int(getattr(agent, "runs", 1))
+    limit = time_limit(agent.env)
+    cap = max_steps or (min(limit, MAX_EVAL_STEPS) if limit else MAX_EVAL_STEPS)
+    table = agent.greedy_policy() if hasattr(agent, "greedy_policy") else None
+    mdp = getattr(agent, "mdp", None)
+    if table is not None and mdp is not None:
+        G, L, cut = evaluate_model(mdp, table, episodes, rng, cap)
+    else:
+        if make_env is None:
+            import gymnasium as gym
+
+            spec = agent.env.spec
+            make_env = lambda: gym.make(spec)  # noqa: E731
+
+        if table is not None:
+
+            def act(run: int, obs: Any) -> int:
+                return int(table[run, int(obs)])
+        else:
+
+            def act(run: int, obs: Any) -> int:
+                return int(agent.act(obs, deterministic=True))
+
+        G, L, cut = evaluate_gym(make_env, act, runs, episodes, rng, cap)
+    return EvalResult(int(step), G, L, cut, runs, time.perf_counter() - t0)

@@ -1,0 +1,940 @@
+"""The experiment harness: :func:`train` runs one configured experiment into a run directory.
+
+A run directory holds (see ARCHITECTURE.md, "Command line" and "Runs, files and safety")::
+
+    config.toml          the run's config; `tdlab train --config` takes it back
+    metrics.csv          one row per finished episode (bandits: one per step)
+    eval.csv             one row per evaluation: step, mean, std, episodes
+    checkpoints/last.npz the latest checkpoint (best.npz: the best evaluation's)
+    plots/               learning_curve.png, value_map.png, epsilon.png
+    summary.json         written last: the run's numbers
+
+How the loop is cut into chunks: training stops only where the agent's own
+interface says stopping is exact, i.e. ``learn(total_steps=k)`` chunks in
+steps mode and the callback returning False in episodes mode (a tabular
+agent stops right after that step, and ``learn`` continues exactly where it
+stopped). Between chunks the harness evaluates, checkpoints and flushes
+metrics, so none of that changes what is learned, and the evaluation and
+checkpoint points are a function of the trajectory alone.
+
+Resume guarantee: a run killed at any instant and continued with ``--resume``
+finishes with the same metrics.csv (wall_s aside), eval.csv and summary
+numbers (wall-clock fields aside) as an uninterrupted run, because
+
+* a checkpoint holds the agent's whole state (tables, counters, the episode
+  log, env and every RNG state) plus the harness's (evaluation schedule and
+  rows, best evaluation, time spent);
+* ``--resume`` rewrites metrics.csv and eval.csv atomically from the
+  checkpoint, dropping rows written after it (and any torn last line);
+* evaluation draws from a generator seeded by (seed, step), never from
+  training's generators.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import logging
+import math
+import os
+import re
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from tdlab.errors import ConfigError, MDPError, TdlabError
+from tdlab.run.checkpoint import checkpoint_bytes, load_checkpoint
+from tdlab.run.config import (
+    DEFAULT_BANDIT_STEPS,
+    DEFAULT_EPISODES,
+    RunConfig,
+    check_keys,
+    parse_overrides,
+    read_config_file,
+    resolved_hyperparameters,
+)
+from tdlab.run.envs import make_env
+from tdlab.run.evaluate import EvalResult, evaluate_agent
+from tdlab.run.files import (
+    BANDIT_FIELDS,
+    EPISODE_FIELDS,
+    EVAL_FIELDS,
+    Appender,
+    atomic_write_bytes,
+    atomic_write_text,
+    bandit_rows_text,
+    episode_rows_text,
+    eval_rows_text,
+    header,
+)
+from tdlab.run.progress import NullProgress, RichProgress
+
+log = logging.getLogger("tdlab.run")
+
+#: Checkpoints per run when ``checkpoint_every`` is not given.
+CHECKPOINTS_PER_RUN = 10
+#: Periodic evaluations per run when ``--target-return`` needs them and no ``--eval-freq`` is given.
+EVALS_PER_RUN = 20
+#: Default ``eval_freq`` in episodes mode (where the run's length in steps is not known ahead).
+DEFAULT_EVAL_FREQ_EPISODES_MODE = 1000
+#: Seconds between metrics.csv flushes while a chunk trains (flushes also end every chunk).
+FLUSH_EVERY_S = 2.0
+#: Fields of the summary that measure wall-clock time (they differ between identical runs).
+TIME_FIELDS = ("wall_s", "train_s", "eval_s", "time_to_target_s")
+
+
+@dataclasses.dataclass
+class HarnessState:
+    """The harness's part of a checkpoint: schedules, evaluations and time spent."""
+
+    next_eval: int | None = None
+    next_ckpt_step: int | None = None
+    next_ckpt_count: int | None = None
+    evals: list[dict[str, Any]] = dataclasses.field(default_factory=list)
+    best_mean: float | None = None
+    best_step: int | None = None
+    eval_s: float = 0.0
+    wall_s: float = 0.0
+    target_step: int | None = None
+    target_train_s: float | None = None
+    done: bool = False
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> HarnessState:
+        names = {f.name for f in dataclasses.fields(cls)}
+        return cls(**{k: v for k, v in d.items() if k in names})
+
+
+class _Interrupted(Exception):
+    """Raised by the testing hook ``_stop_after_steps`` to leave a run as a crash would."""
+
+
+# ---------------------------------------------------------------------- public API
+def train(
+    algo: str | None = None,
+    env_id: str | None = None,
+    *,
+    steps: int | None = None,
+    episodes: int | None = None,
+    seed: int | None = None,
+    runs: int | None = None,
+    config: str | os.PathLike[str] | dict[str, Any] | None = None,
+    overrides: list[str] | None = None,
+    run_dir: str | os.PathLike[str] | None = None,
+    resume: str | os.PathLike[str] | None = None,
+    target_return: float | None = None,
+    eval_freq: int | None = None,
+    eval_episodes: int | None = None,
+    checkpoint_every: int | None = None,
+    progress: bool | None = None,
+    batched: bool | None = None,
+    plots: bool = True,
+    _stop_after_steps: int | None = None,
+) -> dict[str, Any]:
+    """Train ``algo`` on ``env_id`` into a run directory and return the summary.
+
+    Args:
+        algo: the algorithm's kebab-case name (``tdlab algos`` lists them).
+        env_id: a Gymnasium id, e.g. ``tdlab/CliffWalking-v0``.
+        steps: train every run this many steps (exclusive with ``episodes``).
+        episodes: train every run this many episodes (default 500; bandits
+            take ``steps``, default 1000).
+        seed: the experiment's seed (default 0); run seeds derive from it.
+        runs: independent runs learned at once (default 1).
+        config: a run config (TOML file path or dict, the format of config.toml);
+            explicit arguments override it and ``overrides`` override both.
+        overrides: ``"key=value"`` (hyperparameter) or ``"env.key=value"``
+            (env kwarg) strings, as ``--set`` takes them.
+        run_dir: where to write the run (default ``runs/ALGO_ENV_TIMESTAMP``);
+            it must not hold files yet.
+        resume: a run directory to continue from its last checkpoint, to the
+            same target; other arguments may be left out (given ones must agree).
+        target_return: stop at the first evaluation whose mean return reaches it.
+        eval_freq: evaluate every this many steps (default: only at the end, or
+            about 20 times a run with ``target_return``).
+        eval_episodes: greedy episodes per run and evaluation (default 10).
+        checkpoint_every: checkpoint every this many steps (default about 10
+            times a run, and at every evaluation).
+        progress: show a rich progress bar on stderr (default: when stderr is a terminal).
+        batched: force (True) or forbid (False) the vectorized model sampler.
+        plots: draw plots/ at the end (False saves ~0.5 s a run, e.g. in sweeps;
+            ``tdlab plot DIR`` draws the learning curve later from metrics.csv).
+
+    Returns:
+        The summary (also written to ``summary.json``): algo, env, steps,
+        episodes, wall_s, train_s, eval_s, final_eval {mean, std, episodes},
+        time_to_target_s, steps_to_target, run_dir, and more (``exact`` for
+        finite envs: greedy start value vs the DP optimum).
+
+    Raises:
+        TdlabError: bad input, in one sentence (unknown algorithm or env,
+            hyperparameter out of range, run dir in use, damaged checkpoint...).
+
+    >>> import tempfile, tdlab
+    >>> s = tdlab.train("q-learning", "tdlab/Chain-v0", episodes=50, runs=2,
+    ...                 run_dir=tempfile.mkdtemp() + "/run", overrides=["alpha=0.5"])
+    >>> s["final_eval"]["episodes"], s["exact"]["runs_optimal"]
+    (20, 2)
+    """
+    explicit = {
+        "algo": algo,
+        "env": env_id,
+        "seed": seed,
+        "runs": runs,
+        "steps": steps,
+        "episodes": episodes,
+        "eval_freq": eval_freq,
+        "eval_episodes": eval_episodes,
+        "target_return": target_return,
+        "checkpoint_every": checkpoint_every,
+        "batched": batched,
+    }
+    if resume is not None:
+        if config is not None or overrides or run_dir is not None:
+            given = "--config" if config is not None else "--set" if overrides else "--run-dir"
+            raise ConfigError(
+                f"--resume continues {resume} with the config it started with; drop {given} "
+                f"(to change a run, start a new one with --config {Path(resume) / 'config.toml'})."
+            )
+        exp = Experiment.resume(Path(resume), explicit, progress)
+    else:
+        cfg = resolve_config(explicit, config, overrides or [])
+        exp = Experiment.fresh(cfg, run_dir, progress)
+    exp.draw = bool(plots)
+    try:
+        return exp.run(_stop_after_steps)
+    except _Interrupted:
+        return {"interrupted": True, "steps": int(exp.agent.steps), "run_dir": str(exp.dir)}
+    except KeyboardInterrupt:
+        log.warning(
+            f"interrupted at step {exp.agent.steps}; continue from the last checkpoint with "
+            f"`tdlab train --resume {exp.dir}`"
+        )
+        raise
+    finally:
+        exp.close()
+
+
+def resolve_config(explicit: dict[str, Any], config: Any, overrides: list[str]) -> RunConfig:
+    """Merge a config file (or dict), explicit arguments and ``--set`` overrides into a RunConfig."""
+    if config is None:
+        base: dict[str, Any] = {}
+    elif isinstance(config, dict):
+        check_keys(config, "the config")
+        base = dict(config)
+    else:
+        base = read_config_file(config)
+    given = {k: v for k, v in explicit.items() if v is not None}
+    if "steps" in given or "episodes" in given:  # an explicit target replaces the file's
+        base.pop("steps", None)
+        base.pop("episodes", None)
+    merged = {**base, **given}
+    env_kwargs, hyper = parse_overrides(overrides)
+    merged["env_kwargs"] = {**dict(base.get("env_kwargs") or {}), **env_kwargs}
+    merged["hyperparameters"] = {**dict(base.get("hyperparameters") or {}), **hyper}
+    if "algo" not in merged or "env" not in merged:
+        what = "an algorithm" if "algo" not in merged else "an environment id"
+        raise ConfigError(
+            f"train needs {what}: tdlab train ALGO ENV_ID (or algo and env in --config FILE, "
+            f"or --resume DIR)."
+        )
+    return RunConfig.from_dict(merged)
+
+
+# ---------------------------------------------------------------------- the experiment
+class Experiment:
+    """One run directory being trained: config, env, agent, files and schedules."""
+
+    def __init__(self, cfg: RunConfig, progress: bool | None) -> None:
+        from tdlab.agents import algorithm_info, make_agent, make_config
+
+        self.t0 = time.perf_counter()
+        self.notes: list[str] = []  # logged once the run directory exists (not before an error)
+        info = algorithm_info(cfg.algo)
+        self.family = info.family
+        # Validate the hyperparameters before making the env (cheaper, clearer errors first).
+        make_config(cfg.algo, **cfg.hyperparameters)
+        if self.family == "bandit":
+            if cfg.episodes is not None:
+                raise ConfigError(
+                    f"{cfg.algo} is a bandit algorithm and bandits have no episodes; give "
+                    f"--steps N instead of --episodes."
+                )
+            for key, flag in (("eval_freq", "--eval-freq"), ("target_return", "--target-return")):
+                if getattr(cfg, key) is not None:
+                    raise ConfigError(
+                        f"{flag} applies to episodic runs; a bandit run ({cfg.algo}) is scored "
+                        f"by its reward per step in metrics.csv."
+                    )
+            if cfg.steps is None:
+                cfg.steps = DEFAULT_BANDIT_STEPS
+                self.notes.append(f"training {cfg.steps} steps (the default; set --steps N)")
+        elif cfg.steps is None and cfg.episodes is None:
+            cfg.episodes = DEFAULT_EPISODES
+            self.notes.append(
+                f"training {cfg.episodes} episodes per run (the default; set --episodes N)"
+            )
+        if self.family == "prediction" and cfg.target_return is not None:
+            raise ConfigError(
+                f"{cfg.algo} learns the values of a fixed policy, so its returns do not improve; "
+                f"--target-return applies to control algorithms."
+            )
+        self.env = make_env(cfg.env, cfg.env_kwargs)
+        _check_env_fits(cfg, self.family, self.env)
+        self.agent = make_agent(
+            cfg.algo,
+            self.env,
+            runs=cfg.runs,
+            seed=cfg.seed,
+            batched=cfg.batched,
+            **cfg.hyperparameters,
+        )
+        self.kind = getattr(self.agent, "kind", None) or (
+            "bandit" if self.family == "bandit" else "episodic"
+        )
+        cfg.hyperparameters = resolved_hyperparameters(
+            cfg.algo, self.agent.config, cfg.hyperparameters
+        )
+        self.cfg = cfg
+        self.can_eval = self.kind == "episodic" and self.family != "prediction"
+        if self.family == "prediction" and cfg.eval_freq is not None:
+            self.notes.append(
+                f"{cfg.algo} evaluates a fixed policy, so there are no greedy evaluations; "
+                f"summary.json's exact holds the error of its V against the true one"
+            )
+        self.eval_freq = cfg.eval_freq
+        if self.eval_freq is None and cfg.target_return is not None:
+            self.eval_freq = (
+                max(1, cfg.steps // EVALS_PER_RUN)
+                if cfg.steps is not None
+                else DEFAULT_EVAL_FREQ_EPISODES_MODE
+            )
+            self.notes.append(
+                f"evaluating every {self.eval_freq} steps for --target-return (set --eval-freq)"
+            )
+        self.state = HarnessState()
+        self.dir = Path()
+        self.metrics: Appender | None = None
+        self.evalfile: Appender | None = None
+        self._buffer: list[np.ndarray] = []
+        self._written = 0
+        self._last_flush = time.perf_counter()
+        self._prior_wall = 0.0
+        self._warned_truncation = False
+        self.draw = True
+        show = sys.stderr.isatty() if progress is None else bool(progress)
+        self.progress = RichProgress(f"{cfg.algo}") if show else NullProgress()
+
+    # -- construction ---------------------------------------------------------------
+    @classmethod
+    def fresh(
+        cls, cfg: RunConfig, run_dir: str | os.PathLike[str] | None, progress: bool | None
+    ) -> Experiment:
+        exp = cls(cfg, progress)
+        exp.dir = _new_run_dir(run_dir, cfg)
+        (exp.dir / "checkpoints").mkdir(exist_ok=True)
+        (exp.dir / "plots").mkdir(exist_ok=True)
+        atomic_write_text(exp.dir / "config.toml", cfg.to_toml())
+        fields = BANDIT_FIELDS if exp.kind == "bandit" else EPISODE_FIELDS
+        atomic_write_text(exp.dir / "metrics.csv", header(fields))
+        atomic_write_text(exp.dir / "eval.csv", header(EVAL_FIELDS))
+        exp._init_schedules()
+        exp._open_files()
+        for note in [f"run directory {exp.dir}", *exp.notes]:
+            log.info(note)
+        return exp
+
+    @classmethod
+    def resume(cls, run_dir: Path, explicit: dict[str, Any], progress: bool | None) -> Experiment:
+        cfg_path = run_dir / "config.toml"
+        if not run_dir.is_dir():
+            raise ConfigError(f"cannot resume {run_dir}: no such run directory.")
+        if not cfg_path.is_file():
+            raise ConfigError(
+                f"cannot resume {run_dir}: it is not a tdlab run directory (no config.toml)."
+            )
+        cfg = RunConfig.from_dict(read_config_file(cfg_path), source=str(cfg_path))
+        for key, value in explicit.items():
+            if value is not None and getattr(cfg, key) != value:
+                flag = {"algo": "ALGO", "env": "ENV_ID"}.get(key, "--" + key.replace("_", "-"))
+                raise ConfigError(
+                    f"{run_dir} was configured with {key} = {getattr(cfg, key)!r}, but {flag} "
+                    f"gives {value!r}; --resume continues a run as configured (drop {flag})."
+                )
+        last = run_dir / "checkpoints" / "last.npz"
+        if not last.is_file():
+            raise ConfigError(
+                f"cannot resume {run_dir}: it has no checkpoint ({last}); the run stopped before "
+                f"its first one, so start it again with --config {cfg_path}."
+            )
+        state, meta = load_checkpoint(last)
+        saved = meta.get("run_config")
+        if saved != json.loads(json.dumps(cfg.to_dict())):
+            raise ConfigError(
+                f"{cfg_path} differs from the config in {last} (it was edited after the run "
+                f"started); restore it, or start a new run with --config."
+            )
+        exp = cls(cfg, progress)
+        exp.dir = run_dir
+        try:
+            exp.agent.load_state_dict(state)
+        except (KeyError, TypeError, ValueError, IndexError) as e:
+            if isinstance(e, TdlabError):
+                raise ConfigError(f"cannot resume from {last}: {e}") from e
+            raise ConfigError(
+                f"cannot resume from {last}: its state does not fit a {cfg.algo} agent "
+                f"({type(e).__name__}: {e})."
+            ) from e
+        exp.state = HarnessState.from_dict(meta.get("harness", {}))
+        exp._prior_wall = float(exp.state.wall_s)
+        exp._rewrite_files()
+        exp._open_files()
+        log.info(f"resuming {run_dir} at step {exp.agent.steps}")
+        return exp
+
+    def _init_schedules(self) -> None:
+        cfg, st = self.cfg, self.state
+        st.next_eval = self.eval_freq if self.can_eval and self.eval_freq else None
+        if cfg.checkpoint_every is not None:
+            st.next_ckpt_step = cfg.checkpoint_every
+        elif cfg.steps is not None:
+            st.next_ckpt_step = self._ckpt_every_steps()
+        else:  # episodes mode: count finished episodes, over all runs
+            st.next_ckpt_count = self._ckpt_every_count()
+
+    def _ckpt_every_steps(self) -> int:
+        if self.cfg.checkpoint_every is not None:
+            return self.cfg.checkpoint_every
+        assert self.cfg.steps is not None
+        return max(1, math.ceil(self.cfg.steps / CHECKPOINTS_PER_RUN))
+
+    def _ckpt_every_count(self) -> int:
+        assert self.cfg.episodes is not None
+        return max(1, math.ceil(self.cfg.runs * self.cfg.episodes / CHECKPOINTS_PER_RUN))
+
+    def _open_files(self) -> None:
+        self.metrics = Appender(self.dir / "metrics.csv")
+        self.evalfile = Appender(self.dir / "eval.csv")
+        self._written = self._rows_in_agent()
+
+    def _rows_in_agent(self) -> int:
+        return int(self.agent.steps) if self.kind == "bandit" else int(self.agent.log.count)
+
+    def _rewrite_files(self) -> None:
+        """Make metrics.csv and eval.csv hold exactly the checkpoint's rows (atomic rewrites)."""
+        if self.kind == "bandit":
+            c = self.agent.curves()
+            text = header(BANDIT_FIELDS) + bandit_rows_text(
+                c["step"], c["mean_reward"], c["optimal_fraction"]
+            )
+        else:
+            text = header(EPISODE_FIELDS) + episode_rows_text(self.agent.log.array())
+        atomic_write_text(self.dir / "metrics.csv", text)
+        atomic_write_text(
+            self.dir / "eval.csv", header(EVAL_FIELDS) + eval_rows_text(self.state.evals)
+        )
+
+    def close(self) -> None:
+        self.progress.close()
+        for f in (self.metrics, self.evalfile):
+            if f is not None:
+                f.close()
+
+    # -- the loop ---------------------------------------------------------------------
+    def run(self, stop_after: int | None = None) -> dict[str, Any]:
+        cfg, agent = self.cfg, self.agent
+        if self.kind == "bandit":
+            assert cfg.steps is not None
+            self.progress.start(cfg.steps, agent.steps, "steps")
+        elif cfg.steps is not None:
+            self.progress.start(cfg.steps, agent.steps, "steps")
+        else:
+            assert cfg.episodes is not None
+            self.progress.start(cfg.runs * cfg.episodes, agent.log.count, "episodes")
+        while not self._finished():
+            if stop_after is not None and agent.steps >= stop_after:
+                self._flush()
+                raise _Interrupted
+            self._chunk(stop_after)
+            self._flush()
+            self._between_chunks()
+        self.progress.close()
+        return self._finish()
+
+    def _finished(self) -> bool:
+        st, cfg, agent = self.state, self.cfg, self.agent
+        if st.done or st.target_step is not None:
+            return True
+        if cfg.steps is not None:
+            return agent.steps >= cfg.steps
+        assert cfg.episodes is not None
+        return bool(np.min(agent.episodes) >= cfg.episodes)
+
+    def _chunk(self, stop_after: int | None) -> None:
+        """Train up to the next evaluation or checkpoint point (or the end)."""
+        st, cfg, agent = self.state, self.cfg, self.agent
+        step_points = [p for p in (st.next_eval, st.next_ckpt_step, stop_after) if p is not None]
+        if cfg.steps is not None:
+            upto = min([cfg.steps, *(p for p in step_points if p > agent.steps)])
+            if self.kind == "bandit":
+                agent.learn(total_steps=upto, callback=self._bandit_callback)
+            else:
+                agent.learn(total_steps=upto, callback=self._episode_callback(None, None))
+            return
+        stop_step = min(step_points) if step_points else None
+        agent.learn(
+            episodes=cfg.episodes,
+            callback=self._episode_callback(stop_step, st.next_ckpt_count),
+        )
+
+    def _episode_callback(self, stop_step: int | None, stop_count: int | None) -> Any:
+        buffer, progress = self._buffer, self.progress
+
+        def callback(agent: Any, rows: np.ndarray) -> bool | None:
+            if not rows.size:
+                return None
+            buffer.append(rows)
+            progress.episodes(agent, rows)
+            if time.perf_counter() - self._last_flush > FLUSH_EVERY_S:
+                self._flush()
+            if stop_step is not None and agent.steps >= stop_step:
+                return False
+            if stop_count is not None and agent.log.count >= stop_count:
+                return False
+            return None
+
+        return callback
+
+    def _bandit_callback(self, agent: Any, step: int) -> None:
+        self.progress.steps(agent)
+        if time.perf_counter() - self._last_flush > FLUSH_EVERY_S:
+            self._flush()
+
+    def _flush(self) -> None:
+        """Append the rows finished since the last flush to metrics.csv."""
+        assert self.metrics is not None
+        self._last_flush = time.perf_counter()
+        if self.kind == "bandit":
+            n = int(self.agent.steps)
+            if n > self._written:
+                c = self.agent.curves()
+                sl = slice(self._written, n)
+                self.metrics.write(
+                    bandit_rows_text(c["step"][sl], c["mean_reward"][sl], c["optimal_fraction"][sl])
+                )
+                self._written = n
+            return
+        if self._buffer:
+            rows = np.concatenate(self._buffer)
+            self._buffer.clear()
+            self.metrics.write(episode_rows_text(rows))
+            self._written += rows.shape[0]
+
+    def _between_chunks(self) -> None:
+        st, agent = self.state, self.agent
+        ev = None
+        if st.next_eval is not None and agent.steps >= st.next_eval:
+            ev = self._evaluate()
+            assert self.eval_freq is not None
+            st.next_eval = (agent.steps // self.eval_freq + 1) * self.eval_freq
+            target = self.cfg.target_return
+            if target is not None and ev.mean >= target and st.target_step is None:
+                st.target_step = int(agent.steps)
+                st.target_train_s = float(agent.train_seconds)
+                log.info(
+                    f"target return {target:g} reached at step {agent.steps} "
+                    f"(eval mean {ev.mean:.4g})"
+                )
+        due = ev is not None
+        if st.next_ckpt_step is not None and agent.steps >= st.next_ckpt_step:
+            every = self._ckpt_every_steps()
+            st.next_ckpt_step = (agent.steps // every + 1) * every
+            due = True
+        if st.next_ckpt_count is not None and agent.log.count >= st.next_ckpt_count:
+            every = self._ckpt_every_count()
+            st.next_ckpt_count = (agent.log.count // every + 1) * every
+            due = True
+        if due:
+            self._checkpoint(best=ev is not None and self._is_best(ev))
+
+    # -- evaluation and checkpoints -----------------------------------------------------
+    def _evaluate(self) -> EvalResult:
+        cfg = self.cfg
+        ev = evaluate_agent(
+            self.agent,
+            cfg.eval_episodes,
+            cfg.seed,
+            int(self.agent.steps),
+            make_env=lambda: make_env(cfg.env, cfg.env_kwargs),
+        )
+        row = ev.row()
+        row["train_s"] = float(self.agent.train_seconds)
+        self.state.evals.append(row)
+        self.state.eval_s += ev.seconds
+        assert self.evalfile is not None
+        self.evalfile.write(eval_rows_text([row]))
+        if row["truncated"] and not self._warned_truncation:
+            self._warned_truncation = True
+            from tdlab.tabular.core import time_limit
+
+            if time_limit(self.env) is None:
+                log.warning(
+                    f"{row['truncated']} of {row['episodes']} evaluation episodes at step "
+                    f"{row['step']} did not end within {int(ev.lengths.max())} steps (a greedy "
+                    f"policy walking in circles); their returns are cut there"
+                )
+        return ev
+
+    def _is_best(self, ev: EvalResult) -> bool:
+        st = self.state
+        if st.best_mean is None or ev.mean > st.best_mean:
+            st.best_mean, st.best_step = ev.mean, int(ev.step)
+            return True
+        return False
+
+    def _checkpoint(self, best: bool = False) -> None:
+        if self._written != self._rows_in_agent():  # every finished row is on disk first
+            raise RuntimeError(
+                f"metrics.csv holds {self._written} rows but the agent has {self._rows_in_agent()}"
+            )
+        assert self.metrics is not None and self.evalfile is not None
+        self.metrics.sync()
+        self.evalfile.sync()
+        self.state.wall_s = self._wall()
+        meta = {
+            "harness": dataclasses.asdict(self.state),
+            "run_config": json.loads(json.dumps(self.cfg.to_dict())),
+            "kind": self.kind,
+            "tdlab_version": _version(),
+        }
+        data = checkpoint_bytes(self.agent.state_dict(), meta)
+        atomic_write_bytes(self.dir / "checkpoints" / "last.npz", data)
+        if best:
+            atomic_write_bytes(self.dir / "checkpoints" / "best.npz", data)
+
+    def _wall(self) -> float:
+        return self._prior_wall + (time.perf_counter() - self.t0)
+
+    # -- the end ------------------------------------------------------------------------
+    def _finish(self) -> dict[str, Any]:
+        st, agent = self.state, self.agent
+        final = None
+        if self.can_eval:
+            if not st.evals or st.evals[-1]["step"] != agent.steps:
+                ev = self._evaluate()
+                best = self._is_best(ev)
+            else:
+                best = st.best_step == st.evals[-1]["step"]
+            final = st.evals[-1]
+        else:
+            best = False
+        st.done = True
+        self._checkpoint(best=best)
+        dp = _dp_solution(agent, self.family)
+        plots = self._plots(dp) if self.draw else {}
+        summary = self._summary(final, dp, plots)
+        atomic_write_text(
+            self.dir / "summary.json", json.dumps(_jsonable(summary), indent=2) + "\n"
+        )
+        return summary
+
+    def _plots(self, dp: Any) -> dict[str, str]:
+        from tdlab.run import plotting
+
+        cfg, agent, out = self.cfg, self.agent, self.dir / "plots"
+        title = f"{cfg.algo} on {cfg.env}"
+        made: dict[str, str] = {}
+        jobs = [
+            (
+                "learning_curve",
+                lambda: plotting.agent_learning_curve(
+                    agent, self.kind, cfg.algo, cfg.env, out / "learning_curve.png"
+                ),
+            ),
+            (
+                "value_map",
+                lambda: plotting.agent_value_map(
+                    agent, dp, title, out / "value_map.png", self.family == "prediction"
+                ),
+            ),
+            ("epsilon", lambda: plotting.agent_epsilon(agent, self.kind, out / "epsilon.png")),
+        ]
+        for name, job in jobs:
+            try:
+                path = job()
+            except Exception as e:  # a picture must never cost a finished run its summary
+                log.warning(f"could not draw plots/{name}.png: {type(e).__name__}: {e}")
+                continue
+            if path is not None:
+                made[name] = str(path)
+        return made
+
+    def _summary(
+        self, final: dict[str, Any] | None, dp: Any, plots: dict[str, str]
+    ) -> dict[str, Any]:
+        cfg, st, agent = self.cfg, self.state, self.agent
+        episodes = None if self.kind == "bandit" else int(np.sum(agent.episodes))
+        out: dict[str, Any] = {
+            "algo": cfg.algo,
+            "env": cfg.env,
+            "env_kwargs": cfg.env_kwargs,
+            "hyperparameters": cfg.hyperparameters,
+            "seed": cfg.seed,
+            "runs": cfg.runs,
+            "steps": int(agent.steps),
+            "episodes": episodes,
+            "episodes_per_run": None if episodes is None else episodes / cfg.runs,
+            "wall_s": self._wall(),
+            "train_s": float(agent.train_seconds),
+            "eval_s": float(st.eval_s),
+            "final_eval": None
+            if final is None
+            else {
+                "mean": final["mean"],
+                "std": final["std"],
+                "episodes": final["episodes"],
+                "truncated": final["truncated"],
+                "step": final["step"],
+            },
+            "best_eval": None
+            if st.best_step is None
+            else {"step": st.best_step, "mean": st.best_mean},
+            "evaluations": len(st.evals),
+            "target_return": cfg.target_return,
+            "time_to_target_s": st.target_train_s,
+            "steps_to_target": st.target_step,
+            "exact": None
+            if self.kind != "episodic"
+            else _exact_prediction(agent, dp)
+            if self.family == "prediction"
+            else _exact(agent, dp),
+            "run_dir": str(self.dir),
+            "checkpoint": str(self.dir / "checkpoints" / "last.npz"),
+            "plots": plots,
+        }
+        if self.kind == "bandit":
+            out["bandit"] = _bandit_numbers(agent)
+        return out
+
+
+# ---------------------------------------------------------------------- helpers
+def _check_env_fits(cfg: RunConfig, family: str, env: Any) -> None:
+    from tdlab.envs.bandit import BanditEnv
+
+    if family != "bandit" and isinstance(getattr(env, "unwrapped", env), BanditEnv):
+        raise ConfigError(
+            f"{cfg.env} is a bandit (one state, no episodes); train a bandit algorithm on it "
+            f"(epsilon-greedy, ucb, thompson, gradient-bandit), not {cfg.algo}."
+        )
+
+
+def _slug(text: str) -> str:
+    return re.sub(r"[^A-Za-z0-9.-]+", "-", text).strip("-") or "env"
+
+
+def _new_run_dir(run_dir: str | os.PathLike[str] | None, cfg: RunConfig) -> Path:
+    if run_dir is None:
+        stamp = time.strftime("%Y%m%d-%H%M%S")
+        base = Path("runs") / f"{cfg.algo}_{_slug(cfg.env)}_{stamp}"
+        path, k = base, 1
+        while path.exists():
+            k += 1
+            path = base.with_name(f"{base.name}-{k}")
+    else:
+        path = Path(run_dir)
+    if path.exists() and not path.is_dir():
+        raise ConfigError(f"--run-dir {path} is a file; give a new or empty folder.")
+    if path.is_dir() and any(path.iterdir()):
+        if (path / "config.toml").exists():
+            raise ConfigError(
+                f"{path} already holds a run; continue it with --resume {path}, or choose "
+                f"another --run-dir."
+            )
+        raise ConfigError(f"--run-dir {path} is not empty; give a new or empty folder.")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise ConfigError(f"cannot create the run directory {path}: {e.strerror or e}.") from e
+    return path
+
+
+def _dp_solution(agent: Any, family: str = "control") -> Any:
+    """The DP optimum of the agent's finite env at its gamma (None without a model).
+
+    For a prediction method, the exact values ``V^pi`` of the policy it evaluates instead.
+    """
+    mdp = getattr(agent, "mdp", None)
+    if mdp is None:
+        return None
+    from tdlab.mdp import solve
+    from tdlab.mdp.solvers import evaluate_policy
+
+    try:
+        model = mdp.with_gamma(agent.gamma)
+        if family == "prediction":
+            probs = getattr(getattr(agent.algo, "policy", None), "probs", None)
+            return None if probs is None else evaluate_policy(model, probs)
+        try:
+            return solve(model, "policy-iteration")
+        except (MDPError, ConfigError):
+            return solve(model, "value-iteration")
+    except (MDPError, ConfigError) as e:
+        log.info(f"no DP optimum for this env at gamma {agent.gamma:g}: {e}")
+        return None
+
+
+def _exact(agent: Any, dp: Any) -> dict[str, Any] | None:
+    """Greedy start values by DP (per run: mean, optimal count) against the optimal start value."""
+    if dp is None or not hasattr(agent, "exact_greedy_values"):
+        return None
+    try:
+        values = agent.exact_greedy_values()
+    except (MDPError, ConfigError, NotImplementedError, AttributeError):
+        return None
+    if values is None:
+        return None
+    from tdlab.tabular.core import time_limit
+
+    mdp = agent.mdp
+    optimal = float(mdp.start @ dp.V)
+    values = np.asarray(values, dtype=float)
+    finite = values[np.isfinite(values)]
+    tol = 1e-6 * max(1.0, abs(optimal))
+    return {
+        "gamma": float(agent.gamma),
+        "optimal_start_value": optimal,
+        "greedy_start_value": float(finite.mean()) if finite.size else None,
+        "runs_optimal": int(np.sum(np.abs(values - optimal) <= tol)),
+        "runs_improper": int(np.sum(~np.isfinite(values))),
+        "time_limit": time_limit(agent.env),
+    }
+
+
+def _exact_prediction(agent: Any, dp: Any) -> dict[str, Any] | None:
+    """How far the learned V is from the true ``V^pi`` (by DP) of the evaluated policy."""
+    values = getattr(getattr(agent, "algo", None), "values", None)
+    if dp is None or values is None:
+        return None
+    V = np.asarray(values(), dtype=float)
+    live = ~agent.mdp.terminal
+    err = np.sqrt(np.mean((V[:, live] - dp.V[live]) ** 2, axis=1))
+    return {
+        "gamma": float(agent.gamma),
+        "true_start_value": float(agent.mdp.start @ dp.V),
+        "estimated_start_value": float(np.mean(V @ agent.mdp.start)),
+        "rms_error": float(np.mean(err)),
+        "rms_error_note": "root-mean-square error of V over non-terminal states, mean over runs",
+    }
+
+
+def _bandit_numbers(agent: Any) -> dict[str, Any]:
+    c = agent.curves()
+    T = int(c["step"].size)
+    tail = slice(max(0, T - max(1, T // 10)), T)
+    opt = c["optimal_fraction"]
+    return {
+        "mean_reward": float(np.mean(c["mean_reward"])) if T else None,
+        "final_mean_reward": float(np.mean(c["mean_reward"][tail])) if T else None,
+        "final_optimal_fraction": float(np.mean(opt[tail]))
+        if T and np.isfinite(opt).all()
+        else None,
+        "regret": float(c["regret"][-1]) if T and np.isfinite(c["regret"][-1]) else None,
+        "last_fraction": "final_* average the last 10% of steps",
+    }
+
+
+def _jsonable(x: Any) -> Any:
+    if isinstance(x, dict):
+        return {str(k): _jsonable(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_jsonable(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return _jsonable(x.tolist())
+    if isinstance(x, np.generic):
+        return _jsonable(x.item())
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    return x
+
+
+def _version() -> str:
+    from tdlab import __version__
+
+    return __version__
+
+
+def load_run(
+    run_dir: str | os.PathLike[str], checkpoint: str = "last"
+) -> tuple[RunConfig, Any, dict[str, Any]]:
+    """Rebuild the agent of a run directory from a checkpoint: ``(config, agent, meta)``.
+
+    Args:
+        run_dir: the run directory.
+        checkpoint: ``"last"`` or ``"best"``.
+    """
+    from tdlab.agents import make_agent
+
+    p = Path(run_dir)
+    cfg_path = p / "config.toml"
+    if not cfg_path.is_file():
+        raise ConfigError(f"{p} is not a tdlab run directory (it has no config.toml).")
+    cfg = RunConfig.from_dict(read_config_file(cfg_path), source=str(cfg_path))
+    path = p / "checkpoints" / f"{checkpoint}.npz"
+    if not path.is_file():
+        extra = " (best.npz exists only for runs with evaluations)" if checkpoint == "best" else ""
+        raise ConfigError(f"{p} has no checkpoint {path}{extra}.")
+    state, meta = load_checkpoint(path)
+    env = make_env(cfg.env, cfg.env_kwargs)
+    agent = make_agent(
+        cfg.algo, env, runs=cfg.runs, seed=cfg.seed, batched=cfg.batched, **cfg.hyperparameters
+    )
+    try:
+        agent.load_state_dict(state)
+    except (KeyError, TypeError, ValueError, IndexError) as e:
+        raise ConfigError(f"cannot load {path} into a {cfg.algo} agent: {e}") from e
+    return cfg, agent, meta
+
+
+def evaluate_run(
+    run_dir: str | os.PathLike[str],
+    episodes: int | None = None,
+    checkpoint: str = "last",
+    seed: int | None = None,
+) -> dict[str, Any]:
+    """Score a saved run's greedy policies: ``episodes`` per run (default: the run's eval_episodes).
+
+    With the defaults this reproduces the run's final evaluation exactly
+    (same seed, same step).
+    """
+    cfg, agent, meta = load_run(run_dir, checkpoint)
+    kind = getattr(agent, "kind", None) or meta.get("kind", "episodic")
+    if kind == "bandit":
+        raise ConfigError(
+            f"{run_dir} is a bandit run; it has no episodes to evaluate (its metrics.csv holds "
+            f"the reward per step)."
+        )
+    n = cfg.eval_episodes if episodes is None else episodes
+    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+        raise ConfigError(f"--episodes must be a positive integer, got {n!r}.")
+    ev = evaluate_agent(
+        agent,
+        n,
+        cfg.seed if seed is None else seed,
+        int(agent.steps),
+        make_env=lambda: make_env(cfg.env, cfg.env_kwargs),
+    )
+    return {
+        "run_dir": str(run_dir),
+        "algo": cfg.algo,
+        "env": cfg.env,
+        "checkpoint": checkpoint,
+        "step": int(agent.steps),
+        "runs": cfg.runs,
+        "episodes_per_run": n,
+        **{k: v for k, v in ev.row().items() if k != "step"},
+        "run_means": ev.run_means().tolist(),
+        "eval_s": ev.seconds,
+    }

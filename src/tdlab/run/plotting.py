@@ -1,0 +1,226 @@
+"""The pictures of a run directory, drawn from its files (or from a live agent).
+
+* ``plots/learning_curve.png``: return and steps per episode against the
+  episode (mean over runs, 95% band, smoothed); for bandit runs, average
+  reward and % optimal action against the step. :func:`plot_runs` overlays
+  several run directories (``tdlab plot DIR DIR ...``).
+* ``plots/value_map.png`` (grid worlds with a model): the learned
+  ``V(s) = max_a mean-over-runs Q(s, a)`` with run 0's greedy arrows, next to
+  the DP optimum.
+* ``plots/epsilon.png``: the epsilon schedule over the run's episodes or steps.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from tdlab.errors import ConfigError
+from tdlab.run.config import RunConfig, read_config_file
+from tdlab.run.files import BANDIT_FIELDS, EPISODE_FIELDS, read_csv
+
+
+@dataclasses.dataclass
+class RunFiles:
+    """What :func:`read_run` finds in a run directory."""
+
+    path: Path
+    config: RunConfig
+    kind: str  # "episodic" or "bandit"
+    metrics: np.ndarray  # rows of metrics.csv
+
+    @property
+    def label(self) -> str:
+        return self.config.algo
+
+
+def read_run(path: str | Path) -> RunFiles:
+    """Read a run directory's config.toml and metrics.csv (a torn last line is skipped)."""
+    p = Path(path)
+    if not p.is_dir():
+        raise ConfigError(f"{p} is not a run directory (no such folder).")
+    cfg_path = p / "config.toml"
+    if not cfg_path.is_file():
+        raise ConfigError(f"{p} is not a tdlab run directory (it has no config.toml).")
+    config = RunConfig.from_dict(read_config_file(cfg_path), source=str(cfg_path))
+    metrics = p / "metrics.csv"
+    if not metrics.is_file():
+        raise ConfigError(f"{p} has no metrics.csv yet (the run has not started training).")
+    head, rows = read_csv(metrics)
+    if head == EPISODE_FIELDS:
+        kind = "episodic"
+    elif head == BANDIT_FIELDS:
+        kind = "bandit"
+    else:
+        raise ConfigError(
+            f"{metrics} has columns {','.join(head)}; expected {','.join(EPISODE_FIELDS)} "
+            f"or {','.join(BANDIT_FIELDS)}."
+        )
+    return RunFiles(p, config, kind, rows)
+
+
+def episode_matrices(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Returns and lengths as ``(R, E)`` matrices from episode rows (NaN where a run has fewer)."""
+    rows = np.asarray(rows, dtype=float).reshape(-1, 6)
+    if rows.shape[0] == 0:
+        return np.zeros((0, 0)), np.zeros((0, 0))
+    run = rows[:, 0].astype(np.int64)
+    ep = rows[:, 1].astype(np.int64)
+    R, E = int(run.max()) + 1, int(ep.max()) + 1
+    ret = np.full((R, E), np.nan)
+    length = np.full((R, E), np.nan)
+    ret[run, ep] = rows[:, 3]
+    length[run, ep] = rows[:, 4]
+    return ret, length
+
+
+def _labels(runs: Sequence[RunFiles]) -> list[str]:
+    labels = [r.label for r in runs]
+    if len(set(labels)) < len(labels):  # the same algorithm twice: tell the runs apart
+        labels = [f"{r.label} ({r.path.name})" for r in runs]
+    return labels
+
+
+def plot_runs(
+    paths: Sequence[str | Path], out: str | Path, smooth: int | None = None
+) -> tuple[Path, list[RunFiles]]:
+    """Overlay the learning curves of run directories (all episodic, or all bandit)."""
+    from tdlab import plots
+
+    runs = [read_run(p) for p in paths]
+    kinds = {r.kind for r in runs}
+    if len(kinds) > 1:
+        raise ConfigError(
+            "cannot overlay bandit runs (reward per step) and episodic runs (return per "
+            "episode) in one plot; plot them separately."
+        )
+    for r in runs:
+        if r.metrics.shape[0] == 0:
+            raise ConfigError(f"{r.path} has no rows in metrics.csv yet; nothing to plot.")
+    envs = sorted({r.config.env for r in runs})
+    title = envs[0] if len(envs) == 1 else " vs ".join(envs)
+    labels = _labels(runs)
+    if kinds == {"bandit"}:
+        curves = [
+            {
+                "label": lab,
+                "step": r.metrics[:, 0],
+                "mean_reward": r.metrics[:, 1],
+                "optimal_fraction": r.metrics[:, 2],
+                "runs": r.config.runs,
+            }
+            for lab, r in zip(labels, runs, strict=True)
+        ]
+        return plots.plot_bandit_curves(curves, out, smooth=smooth, title=title), runs
+    curves = []
+    for lab, r in zip(labels, runs, strict=True):
+        ret, length = episode_matrices(r.metrics)
+        curves.append({"label": lab, "returns": ret, "lengths": length})
+    return plots.plot_learning_curves(curves, out, smooth=smooth, title=title), runs
+
+
+# ---------------------------------------------------------------------- from a live agent
+def agent_learning_curve(
+    agent: Any, kind: str, label: str, title: str, path: Path, smooth: int | None = None
+) -> Path | None:
+    """``plots/learning_curve.png`` of a run, from the agent's own log or curves."""
+    from tdlab import plots
+
+    if kind == "bandit":
+        c = agent.curves()
+        if c["step"].size == 0:
+            return None
+        return plots.plot_bandit_curves(
+            [
+                {
+                    "label": label,
+                    "step": c["step"],
+                    "mean_reward": c["mean_reward"],
+                    "optimal_fraction": c["optimal_fraction"],
+                    "runs": agent.runs,
+                }
+            ],
+            path,
+            smooth=smooth,
+            title=title,
+        )
+    ret, length = episode_matrices(agent.log.array())
+    if ret.size == 0:
+        return None
+    return plots.plot_learning_curves(
+        [{"label": label, "returns": ret, "lengths": length}], path, smooth=smooth, title=title
+    )
+
+
+def agent_value_map(
+    agent: Any, dp: Any, title: str, path: Path, prediction: bool = False
+) -> Path | None:
+    """``plots/value_map.png``: learned V and run 0's greedy arrows next to the DP optimum.
+
+    For a prediction method (``prediction=True``), the learned V (mean over
+    runs) next to the true ``V^pi`` of the evaluated policy. Drawn only for grid
+    worlds with an exact model and a Q table (None otherwise).
+    """
+    from tdlab import plots
+    from tdlab.gridinfo import action_names, grid_info
+
+    mdp = getattr(agent, "mdp", None)
+    algo = getattr(agent, "algo", None)
+    if mdp is None or dp is None or not hasattr(algo, "greedy_q"):
+        return None
+    info = grid_info(agent.env, mdp.num_states)
+    if info is None:
+        return None
+    Q = np.asarray(algo.greedy_q(), dtype=float)
+    R = Q.shape[0]
+    runs = f"{R} run{'s' if R != 1 else ''}"
+    if prediction and hasattr(algo, "values"):
+        V = np.asarray(algo.values(), dtype=float).mean(axis=0)
+        learned = f"learned V, mean over {runs}; arrows: greedy, run 0"
+        exact = f"true V of the evaluated policy (DP, gamma {agent.gamma:g})"
+    else:
+        V = Q.mean(axis=0).max(axis=1)
+        learned = f"learned: max_a of Q averaged over {runs}; arrows: run 0"
+        exact = f"optimal (DP, gamma {agent.gamma:g})"
+    return plots.plot_value_maps(
+        [(V, agent.greedy_policy()[0], learned), (dp.V, dp.policy, exact)],
+        info,
+        path,
+        title=title,
+        action_names=action_names(agent.env, mdp),
+        terminal=mdp.terminal,
+    )
+
+
+def agent_epsilon(agent: Any, kind: str, path: Path) -> Path | None:
+    """``plots/epsilon.png``: the epsilon schedule over the run's episodes or steps."""
+    from tdlab import plots
+    from tdlab.explore import parse_schedule
+
+    config = getattr(agent, "config", None)
+    spec = getattr(config, "epsilon", None)
+    if spec is None:
+        return None
+    try:
+        schedule = parse_schedule(spec, "epsilon")
+    except ConfigError:
+        return None
+    unit = getattr(config, "schedule_unit", "step" if kind == "bandit" else "episode")
+    if unit == "episode":
+        n = int(np.max(agent.episodes)) if np.size(agent.episodes) else 0
+    else:
+        n = int(agent.steps)
+    x = np.unique(np.linspace(0, max(n, 1), min(max(n, 1), 2000) + 1).astype(np.int64))
+    y = np.asarray(schedule(x.astype(float)), dtype=float)
+    return plots.plot_schedule(
+        x,
+        y,
+        path,
+        xlabel=f"{unit}s" if unit == "episode" else "steps",
+        ylabel="epsilon",
+        title=f"epsilon = {schedule.spec()} (per {unit})",
+    )
