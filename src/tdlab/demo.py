@@ -1,4 +1,4 @@
-"""Demo: Russell & Norvig's 4x3 grid world solved exactly, two ways.
+"""Demo: Russell & Norvig's 4x3 grid world solved exactly, then learned by Q-learning.
 
 Run ``python -m tdlab.demo`` (no arguments needed; ``--out DIR`` picks where
 the picture goes). It builds ``tdlab/GridWorld-v0`` with the book's settings
@@ -6,7 +6,11 @@ the picture goes). It builds ``tdlab/GridWorld-v0`` with the book's settings
 probability 0.8 and each perpendicular one with 0.1, ``gamma = 1``), solves it
 with value iteration and with policy iteration, prints the value table with the
 greedy arrows, checks that the two methods agree, compares the values with the
-book's Figure 17.3, and writes ``value_map_4x3.png``.
+book's Figure 17.3, and writes ``value_map_4x3.png``. Then it trains
+Q-learning on the same world (20 independent runs, 2,000 episodes each, one
+batched call of ``tdlab.train``) into ``q-learning-4x3/`` (a normal run
+directory: metrics.csv, summary.json, learning curve and a value map next to
+the DP optimum) and scores every run's greedy policy exactly against V*.
 
 The book pays ``R(s) = -0.04`` for *being* in a state and quotes utilities
 ``U(s)`` that include it; tdlab pays the reward on arrival, so ``U(s) = V(s) +
@@ -28,6 +32,11 @@ STEP_REWARD = -0.04
 ENV_KWARGS: dict[str, Any] = {"map": "4x3", "step_reward": STEP_REWARD, "slip": 0.1}
 GAMMA = 1.0
 TOL = 1e-10
+
+#: The learning part: Q-learning with constant step size and exploration.
+LEARN_RUNS = 20
+LEARN_EPISODES = 2000
+LEARN_HP: dict[str, Any] = {"alpha": 0.1, "epsilon": 0.2}
 
 #: Utilities of AIMA Fig. 17.3 by (row, col), row 0 on top; walls and terminals omitted.
 BOOK_UTILITIES = {
@@ -54,7 +63,7 @@ def main(argv: list[str] | None = None) -> int:
     import gymnasium as gym
     from rich.console import Console
 
-    import tdlab  # noqa: F401  (registers the tdlab/... ids)
+    import tdlab
     from tdlab import display, plots
     from tdlab.gridinfo import grid_info
     from tdlab.mdp import from_env, solve
@@ -108,6 +117,36 @@ def main(argv: list[str] | None = None) -> int:
         terminal=mdp.terminal,
     )
     console.print(f"wrote {path}")
+
+    # --- learning: Q-learning on the same world, scored exactly by DP --------------
+    import shutil
+
+    run_dir = Path(args.out) / "q-learning-4x3"
+    if (run_dir / "summary.json").exists():  # the demo's own output of an earlier call
+        shutil.rmtree(run_dir)
+    summary = tdlab.train(
+        "q-learning",
+        ENV_ID,
+        episodes=LEARN_EPISODES,
+        runs=LEARN_RUNS,
+        seed=0,
+        overrides=[f"env.{k}={v}" for k, v in ENV_KWARGS.items()]
+        + [f"{k}={v}" for k, v in LEARN_HP.items()],
+        run_dir=run_dir,
+        progress=False,
+    )
+    exact = summary.get("exact") or {}
+    console.print(
+        f"q-learning ({LEARN_RUNS} runs x {LEARN_EPISODES} episodes, alpha {LEARN_HP['alpha']}, "
+        f"epsilon {LEARN_HP['epsilon']}, {summary['train_s']:.1f} s): greedy policies are worth "
+        f"{exact.get('greedy_start_value', float('nan')):.3f} on average from the start "
+        f"(DP optimum {exact.get('optimal_start_value', float('nan')):.3f}); "
+        f"{exact.get('runs_optimal', '?')} of {LEARN_RUNS} runs found an optimal policy",
+        soft_wrap=True,
+    )
+    console.print(
+        f"wrote {run_dir}/ (metrics.csv, summary.json, plots/learning_curve.png, plots/value_map.png)"
+    )
     return 0 if verdict == "agree" else 1
 
 

@@ -180,11 +180,11 @@ def agent_value_map(
     runs = f"{R} run{'s' if R != 1 else ''}"
     if prediction and hasattr(algo, "values"):
         V = np.asarray(algo.values(), dtype=float).mean(axis=0)
-        learned = f"learned V, mean over {runs}; arrows: greedy, run 0"
+        learned = f"learned V, mean of {runs}\narrows: greedy, run 0"
         exact = f"true V of the evaluated policy (DP, gamma {agent.gamma:g})"
     else:
         V = Q.mean(axis=0).max(axis=1)
-        learned = f"learned: max_a of Q averaged over {runs}; arrows: run 0"
+        learned = f"learned max_a Q, mean of {runs}\narrows: run 0"
         exact = f"optimal (DP, gamma {agent.gamma:g})"
     return plots.plot_value_maps(
         [(V, agent.greedy_policy()[0], learned), (dp.V, dp.policy, exact)],
