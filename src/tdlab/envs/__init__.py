@@ -18,7 +18,7 @@ from tdlab.envs.bandit import BanditEnv
 from tdlab.envs.base import FiniteEnv
 from tdlab.envs.gridworld import MAPS, GridWorldEnv, random_maze
 from tdlab.envs.thermostat import ThermostatEnv
-from tdlab.envs.toy import ChainEnv, RandomWalkEnv, ThreeStateEnv
+from tdlab.envs.toy import ChainEnv, MaximizationBiasEnv, RandomWalkEnv, ThreeStateEnv
 
 #: id -> (entry point, default kwargs, max_episode_steps, one-line description).
 _REGISTRY: dict[str, tuple[str, dict[str, Any], int | None, str]] = {
@@ -39,6 +39,12 @@ _REGISTRY: dict[str, tuple[str, dict[str, Any], int | None, str]] = {
         {},
         None,
         "Sutton & Barto's random walk: n=5 states between two terminals, +1 on the right.",
+    ),
+    "tdlab/MaximizationBias-v0": (
+        "tdlab.envs.toy:MaximizationBiasEnv",
+        {},
+        None,
+        "Sutton & Barto's maximization bias (Ex. 6.7): right ends at 0, left leads to B, whose actions pay N(-0.1, 1).",
     ),
     "tdlab/GridWorld-v0": (
         "tdlab.envs.gridworld:GridWorldEnv",
@@ -112,6 +118,7 @@ __all__ = [
     "ChainEnv",
     "FiniteEnv",
     "GridWorldEnv",
+    "MaximizationBiasEnv",
     "RandomWalkEnv",
     "ThermostatEnv",
     "ThreeStateEnv",

@@ -1,10 +1,11 @@
-"""Small textbook MDPs: the three-state MDP, a 1-D corridor with a trap, and
-Sutton & Barto's random walk.
+"""Small textbook MDPs: the three-state MDP, a 1-D corridor with a trap,
+Sutton & Barto's random walk and their maximization-bias example.
 
 Each env builds its exact :class:`~tdlab.mdp.FiniteMDP` (dense: these models are
 tiny) and ``step()`` samples from it. Rewards are paid on arrival: the reward of
-a transition is fixed by the state it ends in. Terminal states are absorbing
-self-loops with reward 0.
+a transition is fixed by the state it ends in (the maximization-bias MDP adds
+Gaussian noise to B's rewards). Terminal states are absorbing self-loops with
+reward 0.
 """
 
 from __future__ import annotations
@@ -265,3 +266,86 @@ class RandomWalkEnv(FiniteEnv):
         left = "<|" if self.s == 0 else "|"
         right = "|>" if self.s == self.n + 1 else "|"
         return f"{left} {' '.join(cells)} {right}\n"
+
+
+class MaximizationBiasEnv(FiniteEnv):
+    """Sutton & Barto's maximization-bias MDP (Example 6.7, Figure 6.5).
+
+    ## Description
+    ::
+
+        [end] <-- B <--left-- (A) --right--> [end]
+              N(-0.1, 1)
+
+    The episode starts in A. Right ends it at once with reward 0; left moves to
+    B with reward 0, and every action in B ends the episode with a reward drawn
+    from ``N(mean, std^2)``. Left is worse in expectation (``mean = -0.1``), but
+    the maximum of many noisy estimates of B's actions looks positive for a
+    while, which is what lures Q-learning left.
+
+    ## Observation space
+    ``Discrete(4)``: 0 the left end, 1 B, 2 A, 3 the right end.
+
+    ## Action space
+    ``Discrete(max(2, n_actions_b))``. A FiniteMDP has one action set for all
+    states, so A gets as many actions as B: in A the even actions go left and
+    the odd ones right (with the default 10 actions, five of each), which keeps
+    the book's odds: a random action goes left half the time, and an
+    epsilon-greedy policy that prefers right still goes left ``epsilon / 2``
+    of the time. In B every action ends the episode the same way.
+
+    ## Rewards
+    0 for every move out of A; ``N(mean, std^2)`` for every action in B.
+
+    ## Arguments
+    * ``n_actions_b``: number of actions in B, an integer >= 1 (default 10).
+    * ``mean``, ``std``: the reward distribution of B's actions (-0.1, 1).
+    * ``render_mode``: ``"ansi"``, ``"rgb_array"`` or None.
+
+    >>> env = MaximizationBiasEnv()
+    >>> env.reset(seed=0)[0], env.step(1)[1:3], env.mdp.num_actions
+    (2, (0.0, True), 10)
+    """
+
+    default_gamma = 1.0
+
+    def __init__(
+        self,
+        n_actions_b: int = 10,
+        mean: float = -0.1,
+        std: float = 1.0,
+        render_mode: str | None = None,
+    ) -> None:
+        self.n_actions_b = check_int("n_actions_b", n_actions_b, 1)
+        self.mean = check_float("mean", mean)
+        self.std = check_float("std", std, 0.0)
+        A = max(2, self.n_actions_b)
+        END_L, B, STATE_A, END_R = 0, 1, 2, 3
+        P = np.zeros((A, 4, 4))
+        P[:, END_L, END_L] = P[:, END_R, END_R] = 1.0  # terminal self-loops
+        left = np.arange(A) % 2 == 0
+        P[left, STATE_A, B] = 1.0
+        P[~left, STATE_A, END_R] = 1.0
+        P[:, B, END_L] = 1.0
+        R = np.zeros((A, 4))
+        R[:, B] = self.mean
+        std_sa = np.zeros((A, 4))
+        std_sa[:, B] = self.std
+        names = [("left" if a % 2 == 0 else "right") + ("" if a < 2 else str(a)) for a in range(A)]
+        mdp = FiniteMDP(
+            P,
+            R,
+            gamma=self.default_gamma,
+            terminal=[END_L, END_R],
+            start=STATE_A,
+            state_names=["end-left", "B", "A", "end-right"],
+            action_names=names,
+            reward_std=std_sa,
+        )
+        super().__init__(mdp, render_mode=render_mode)
+
+    def render_ansi(self) -> str:
+        """``[end] B (A) [end]`` with the agent's state starred."""
+        cells = ["[end]", "B", "(A)", "[end]"]
+        cells[self.s] += "*"
+        return " ".join(cells) + "\n"

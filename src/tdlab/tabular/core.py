@@ -101,7 +101,9 @@ class ModelBatch:
         else:
             s2 = self.s.copy()
             r = np.zeros(self.runs)
-            s2[active], r[active] = sample_transitions(self.mdp, self.s[active], actions[active], self.rng)
+            s2[active], r[active] = sample_transitions(
+                self.mdp, self.s[active], actions[active], self.rng
+            )
             self.t += active
         self.s = s2
         terminated = self.mdp.terminal[s2]

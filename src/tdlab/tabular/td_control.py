@@ -76,7 +76,9 @@ class OneStepTD:
 
     def current_epsilon(self) -> np.ndarray:
         """Epsilon of each run now, shape ``(R,)``."""
-        return np.broadcast_to(np.asarray(self._value(self.epsilon), dtype=float), (self.runs.size,))
+        return np.broadcast_to(
+            np.asarray(self._value(self.epsilon), dtype=float), (self.runs.size,)
+        )
 
     def _value(self, sched: Any) -> Any:
         # A constant needs no per-run array (a measurable cost at every step).
@@ -86,7 +88,9 @@ class OneStepTD:
 
     def start(self, idx: np.ndarray, s: np.ndarray) -> np.ndarray:
         eps = self._value(self.epsilon)
-        return epsilon_greedy(self.behaviour_q(s, idx), eps if np.ndim(eps) == 0 else eps[idx], self.rng)
+        return epsilon_greedy(
+            self.behaviour_q(s, idx), eps if np.ndim(eps) == 0 else eps[idx], self.rng
+        )
 
     # -- learning ----------------------------------------------------------------
     def step(self, s, a, r, s2, terminated, truncated, active) -> np.ndarray:

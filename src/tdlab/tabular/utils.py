@@ -1,0 +1,201 @@
+"""Small pieces the tabular learners share, and tools to look at what they learned.
+
+Inspection:
+
+* :func:`greedy_policy_from_q`: the greedy policy of an action-value table
+  (ties to the lowest action, so the answer is deterministic);
+* :func:`format_q_table`: a Q table as text, drawn on the grid for grid worlds;
+* :func:`rms_error`: root-mean-square error of value estimates, per run.
+
+Shared by the learners (one place, so every algorithm reads its schedules and
+initializes its tables the same way): :func:`schedule_now`, :func:`new_q_table`,
+:func:`new_v_table`, :func:`check_bool`, :func:`check_choice`.
+
+>>> Q = np.array([[0.0, 1.0], [2.0, 2.0]])
+>>> greedy_policy_from_q(Q).tolist()
+[1, 0]
+>>> round(rms_error(np.array([0.0, 1.0]), np.array([0.0, 0.0])), 4)
+0.7071
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from tdlab.errors import ConfigError
+
+
+# ---------------------------------------------------------------------- inspection
+def greedy_policy_from_q(Q: np.ndarray) -> np.ndarray:
+    """Greedy action of every state: ``argmax_a Q(s, a)``, ties to the lowest action.
+
+    Args:
+        Q: action values, shape ``(S, A)`` or ``(R, S, A)``.
+
+    Returns:
+        Action indices of shape ``(S,)`` or ``(R, S)``.
+    """
+    Q = np.asarray(Q, dtype=float)
+    if Q.ndim < 2:
+        raise ConfigError(f"Q must have shape (S, A) or (R, S, A), got {Q.shape}.")
+    return np.argmax(Q, axis=-1)
+
+
+def rms_error(
+    V_est: np.ndarray, V_true: np.ndarray, states: np.ndarray | None = None
+) -> np.ndarray | float:
+    """Root-mean-square error over states of value estimates against true values.
+
+    Args:
+        V_est: estimates, shape ``(S,)`` or ``(R, S)`` (one row per run).
+        V_true: true values, shape ``(S,)``.
+        states: the states to average over (indices or a boolean mask of shape
+            ``(S,)``); all states when omitted. The textbook's random-walk plots
+            average over the non-terminal states only.
+
+    Returns:
+        A float for ``(S,)`` estimates, else the per-run errors, shape ``(R,)``.
+    """
+    est = np.asarray(V_est, dtype=float)
+    true = np.asarray(V_true, dtype=float)
+    if true.ndim != 1 or est.shape[-1] != true.shape[0]:
+        raise ConfigError(
+            f"V_est must have shape (S,) or (R, S) matching V_true's (S,) = {true.shape}; got {est.shape}."
+        )
+    if states is not None:
+        sel = np.asarray(states)
+        sel = np.flatnonzero(sel) if sel.dtype == bool else sel.astype(np.int64)
+        est, true = est[..., sel], true[sel]
+    err = np.sqrt(np.mean((est - true) ** 2, axis=-1))
+    return float(err) if np.ndim(err) == 0 else err
+
+
+def format_q_table(Q: np.ndarray, env: Any, run: int = 0, precision: int = 2) -> str:
+    """An action-value table as text.
+
+    For grid worlds (tdlab's ``GridWorldEnv``, Gymnasium's ``FrozenLake`` and
+    ``CliffWalking``) the table is drawn on the grid: each cell shows the
+    arrow of its greedy action and ``max_a Q``; walls are ``#``, goals and
+    holes their map letter. Any other env gets one row per state with every
+    action's value and the greedy action's name.
+
+    Args:
+        Q: action values, shape ``(S, A)`` or ``(R, S, A)`` (then run ``run`` is shown).
+        env: the env the table belongs to (for the layout and the names).
+        run: which run of an ``(R, S, A)`` table to show.
+        precision: decimals of the values.
+
+    Returns:
+        The table, lines separated by ``\\n``.
+    """
+    from tdlab.gridinfo import action_names, arrow, grid_info
+
+    Q = np.asarray(Q, dtype=float)
+    if Q.ndim == 3:
+        Q = Q[run]
+    if Q.ndim != 2:
+        raise ConfigError(f"Q must have shape (S, A) or (R, S, A), got {Q.shape}.")
+    S, A = Q.shape
+    mdp = _model_or_none(env)
+    terminal = mdp.terminal if mdp is not None else np.zeros(S, dtype=bool)
+    if mdp is not None:
+        names_a = action_names(env, mdp)
+        names_s = list(mdp.state_names)
+    else:
+        names_a, names_s = [f"a{i}" for i in range(A)], [str(s) for s in range(S)]
+    best = greedy_policy_from_q(Q)
+    value = Q.max(axis=1)
+    grid = grid_info(env, num_states=S)
+    if grid is not None:
+        texts = [
+            f"[{grid.char(*grid.cells[s])}]"
+            if terminal[s]
+            else f"{arrow(names_a[best[s]])} {value[s]:.{precision}f}"
+            for s in range(S)
+        ]
+        width = max(len(text) for text in texts)
+        table = [["#" * width] * grid.n_cols for _ in range(grid.n_rows)]
+        for s, text in enumerate(texts):
+            r, c = (int(x) for x in grid.cells[s])
+            table[r][c] = text.center(width) if terminal[s] else text.rjust(width)
+        return "\n".join(" ".join(row) for row in table)
+    head = ["state", *names_a, "best"]
+    rows = []
+    for s in range(S):
+        vals = [f"{q:.{precision}f}" for q in Q[s]]
+        rows.append([names_s[s], *vals, "(terminal)" if terminal[s] else names_a[best[s]]])
+    widths = [max(len(str(x)) for x in col) for col in zip(head, *rows, strict=True)]
+    lines = [
+        "  ".join(
+            str(x).ljust(w) if i in (0, len(head) - 1) else str(x).rjust(w)
+            for i, (x, w) in enumerate(zip(line, widths, strict=True))
+        ).rstrip()
+        for line in [head, *rows]
+    ]
+    return "\n".join(lines)
+
+
+def _model_or_none(env: Any) -> Any:
+    from tdlab.errors import MDPError
+    from tdlab.mdp import from_env
+
+    try:
+        return from_env(env)
+    except (MDPError, TypeError, AttributeError):
+        return None
+
+
+# ---------------------------------------------------------------------- for the learners
+def schedule_now(schedule: Any, agent: Any, unit: str) -> np.ndarray:
+    """The value of ``schedule`` for every run now, shape ``(R,)`` (``unit``: episode or step)."""
+    from tdlab.explore import Constant
+
+    if isinstance(schedule, Constant):  # no counters needed (this runs every step)
+        return np.full(agent.runs, schedule.value)
+    return np.asarray(schedule(agent.counter(unit)), dtype=float)
+
+
+def new_q_table(agent: Any, q_init: float) -> np.ndarray:
+    """``Q`` of shape ``(R, S, A)`` filled with ``q_init``, zero at known terminal states."""
+    Q = np.full((agent.runs, agent.num_states, agent.num_actions), float(q_init))
+    if agent.mdp is not None:
+        Q[:, agent.mdp.terminal, :] = 0.0
+    return Q
+
+
+def new_v_table(agent: Any, v_init: float) -> np.ndarray:
+    """``V`` of shape ``(R, S)`` filled with ``v_init``, zero at known terminal states."""
+    V = np.full((agent.runs, agent.num_states), float(v_init))
+    if agent.mdp is not None:
+        V[:, agent.mdp.terminal] = 0.0
+    return V
+
+
+def check_bool(name: str, value: Any) -> bool:
+    """Validate a True/False hyperparameter."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise ConfigError(f"{name} must be True or False, got {value!r}.")
+    return bool(value)
+
+
+def check_choice(name: str, value: Any, choices: tuple[str, ...]) -> str:
+    """Validate a hyperparameter that names one of ``choices``."""
+    if value not in choices:
+        from tdlab.errors import suggest
+
+        valid = ", ".join(repr(c) for c in choices)
+        raise ConfigError(
+            f"{name} must be one of {valid}, got {value!r}.{suggest(str(value), choices)}"
+        )
+    return str(value)
+
+
+def check_finite(name: str, value: Any) -> float:
+    """Validate a finite real number."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.number)):
+        raise ConfigError(f"{name} must be a finite number, got {value!r}.")
+    if not np.isfinite(value):
+        raise ConfigError(f"{name} must be a finite number, got {value!r}.")
+    return float(value)
