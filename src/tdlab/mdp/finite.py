@@ -22,7 +22,7 @@ Conventions
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 import scipy.sparse as sp
@@ -117,10 +117,9 @@ class FiniteMDP:
 
         want_sparse = any(sp.issparse(b) for b in blocks) or S > DENSE_MAX_STATES
         if want_sparse:
-            stacked: np.ndarray | sp.csr_matrix = sp.vstack(
-                [sp.csr_matrix(b, dtype=float) for b in blocks], format="csr"
-            )
-            stacked.sum_duplicates()
+            csr = sp.vstack([sp.csr_matrix(b, dtype=float) for b in blocks], format="csr")
+            csr.sum_duplicates()
+            stacked: np.ndarray | sp.csr_matrix = csr
         else:
             stacked = np.vstack(
                 [np.asarray(b.toarray() if sp.issparse(b) else b, float) for b in blocks]
@@ -164,7 +163,7 @@ class FiniteMDP:
     def _check_probabilities(self) -> None:
         S, A = self.num_states, self.num_actions
         P = self._P
-        data = P.data if sp.issparse(P) else P
+        data = cast(sp.csr_matrix, P).data if sp.issparse(P) else P
         if not np.all(np.isfinite(data)):
             row = self._first_bad_row(lambda m: ~np.isfinite(m))
             raise MDPError(f"P holds a non-finite number in the row of {self._where(row)}.")
@@ -187,7 +186,7 @@ class FiniteMDP:
         P = self._P
         if sp.issparse(P):
             bad = pred(P.data)
-            rows = np.repeat(np.arange(P.shape[0]), np.diff(P.indptr))
+            rows = np.repeat(np.arange(P.shape[0]), np.diff(cast(sp.csr_matrix, P).indptr))
             return int(rows[np.flatnonzero(bad)[0]])
         return int(np.flatnonzero(pred(P).any(axis=1))[0])
 
@@ -340,13 +339,17 @@ class FiniteMDP:
 
     def dense_P(self) -> np.ndarray:
         """P as a dense ``(A, S, S)`` array (small models only)."""
-        P = self._P.toarray() if sp.issparse(self._P) else self._P
+        P = cast(sp.csr_matrix, self._P).toarray() if sp.issparse(self._P) else self._P
         return np.asarray(P).reshape(self.num_actions, self.num_states, self.num_states)
 
     @property
     def nnz(self) -> int:
         """Number of stored transition probabilities."""
-        return int(self._P.nnz) if sp.issparse(self._P) else int(np.count_nonzero(self._P))
+        return (
+            int(cast(sp.csr_matrix, self._P).nnz)
+            if sp.issparse(self._P)
+            else int(np.count_nonzero(self._P))
+        )
 
     def transition_graph(self) -> sp.csr_matrix:
         """``(S, S)`` 0/1 matrix: ``s -> s2`` is possible under some action (terminal rows empty)."""
@@ -466,25 +469,32 @@ class _Sampler:
             self.reward = rew
         self.R_sa = mdp.R_sa
         self.S = S
+        # Per row of the stacked P: running sum before it, its total, its last entry.
+        lo, hi = self.indptr[:-1], self.indptr[1:]
+        self.empty = hi == lo
+        self.any_empty = bool(self.empty.any())
+        self.row_base = np.where(lo > 0, self.cum[np.maximum(lo - 1, 0)], 0.0)
+        self.row_total = np.where(self.empty, 0.0, self.cum[np.maximum(hi - 1, 0)] - self.row_base)
+        self.row_last = np.maximum(hi - 1, 0).astype(np.int64)
+        self.indices64 = self.indices.astype(np.int64)
 
     def sample(self, s: np.ndarray, a: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         row = a * self.S + s
-        lo = self.indptr[row]
-        hi = self.indptr[row + 1]
-        if np.any(hi == lo):
-            bad = int(np.flatnonzero(hi == lo)[0])
+        if self.any_empty and self.empty[row].any():
+            bad = int(np.flatnonzero(self.empty[row])[0])
             raise MDPError(
                 f"cannot sample a transition from state {int(s[bad])} under action {int(a[bad])}: "
                 f"its row of P is empty (a terminal state)."
             )
-        base = np.where(lo > 0, self.cum[np.maximum(lo - 1, 0)], 0.0)
-        total = self.cum[hi - 1] - base
-        pos = np.searchsorted(self.cum, base + u * total, side="right")
-        pos = np.clip(pos, lo, hi - 1)
-        nxt = self.indices[pos]
+        target = u * self.row_total[row]
+        target += self.row_base[row]
+        pos = np.searchsorted(self.cum, target, side="right")
+        # Rounding can land one past the row's last entry; never below its first.
+        np.minimum(pos, self.row_last[row], out=pos)
+        nxt = self.indices64[pos]
         rew = self.R_sa[a, s] if self.reward is None else self.reward[pos]
         self.last_prob = self.data[pos]
-        return nxt.astype(np.int64), np.asarray(rew, dtype=float)
+        return nxt, np.asarray(rew, dtype=float)
 
 
 def sample_transitions(
