@@ -19,8 +19,10 @@ venv: $(STAMP)
 demo: $(STAMP)  ## solve the 4x3 gridworld exactly, print values and policy, write a value map
 	$(BIN)/python -m tdlab.demo --out out/demo
 
-test: $(STAMP)  ## the whole suite, learning tests included (what CI runs)
+test: $(STAMP)  ## lint, types, and the whole suite, learning tests included (what CI runs)
 	$(BIN)/ruff check $(LINT_DIRS)
+	$(BIN)/ruff format --check $(LINT_DIRS)
+	$(BIN)/mypy src
 	$(BIN)/python -m pytest --slow -q
 
 test-fast: $(STAMP)  ## skip the tests marked slow
@@ -29,6 +31,7 @@ test-fast: $(STAMP)  ## skip the tests marked slow
 lint: $(STAMP)
 	$(BIN)/ruff check $(LINT_DIRS)
 	$(BIN)/ruff format --check $(LINT_DIRS)
+	$(BIN)/mypy src
 
 bench: $(STAMP)
 	$(PIP) install --quiet -e ".[bench]"

@@ -646,7 +646,7 @@ def cmd_algos(args: argparse.Namespace) -> int:
 
     from tdlab.agents import ALGORITHMS
 
-    rows = []
+    rows: list[dict[str, Any]] = []
     for info in ALGORITHMS.values():
         try:
             available = importlib.util.find_spec(info.module) is not None

@@ -98,6 +98,7 @@ def parse_schedule(
     Raises:
         ConfigError: naming ``name``, the spec and the valid form or range.
     """
+    sched: Schedule | None
     if isinstance(spec, (Constant, Linear, Exponential)):
         sched = spec
     elif isinstance(spec, (int, float)) and not isinstance(spec, bool):

@@ -122,7 +122,9 @@ def checkpoint_bytes(state: dict[str, Any], meta: dict[str, Any] | None = None) 
     buf = io.BytesIO()
     members = {f"a{i}": a for i, a in enumerate(arrays)}
     members[_META] = np.frombuffer(text, dtype=np.uint8)
-    np.savez(buf, **members)
+    # numpy's default, spelled out so mypy sees **members cannot fill it (nothing is
+    # pickled: _encode refuses object arrays).
+    np.savez(buf, allow_pickle=True, **members)
     return buf.getvalue()
 
 
@@ -177,7 +179,7 @@ def load_checkpoint(path: str | os.PathLike[str]) -> tuple[dict[str, Any], dict[
     except (OSError, EOFError, ValueError, KeyError, zipfile.BadZipFile, UnicodeDecodeError) as e:
         reason = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
         raise damaged(reason) from e
-    body = doc.get("body")
+    body: Any = doc.get("body")  # untrusted JSON; a malformed tree is caught below
     if _digest(_canonical(body), ordered) != doc.get("sha256"):
         raise CheckpointError(
             f"checkpoint {p} fails its SHA-256 check: it was changed or damaged after it was "

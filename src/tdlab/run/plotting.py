@@ -169,7 +169,7 @@ def agent_value_map(
     from tdlab.gridinfo import action_names, grid_info
 
     mdp = getattr(agent, "mdp", None)
-    algo = getattr(agent, "algo", None)
+    algo: Any = getattr(agent, "algo", None)
     if mdp is None or dp is None or not hasattr(algo, "greedy_q"):
         return None
     info = grid_info(agent.env, mdp.num_states)

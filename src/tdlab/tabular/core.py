@@ -546,6 +546,7 @@ class TabularAgent:
                 active = all_active
                 partial = False
             else:
+                assert target_eps is not None  # exactly one of the two targets is set
                 active = self.episodes < target_eps
                 if not active.any():
                     break
