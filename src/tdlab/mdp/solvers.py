@@ -473,17 +473,13 @@ def value_iteration(
     V = np.zeros(mdp.num_states) if V0 is None else _check_values(mdp, V0).copy()
     V[mdp.terminal] = 0.0
     records: list[dict[str, Any]] | None = [] if trace else None
-    sweep = _gauss_seidel_sweeper(mdp, blocks) if variant == "gauss-seidel" else None
+    sweep = (
+        _gauss_seidel_sweeper(mdp, blocks) if variant == "gauss-seidel" else _jacobi_sweeper(mdp)
+    )
     delta = np.inf
     k = 0
     for k in range(1, int(max_iter) + 1):
-        if sweep is None:
-            Q = _backup(mdp, V)
-            V_new = Q.max(axis=0)
-            delta = float(np.max(np.abs(V_new - V))) if V.size else 0.0
-            V = V_new
-        else:
-            delta = sweep(V)
+        V, delta = sweep(V)
         if records is not None:
             Qk = _backup(mdp, V).T
             records.append(
@@ -499,7 +495,38 @@ def value_iteration(
     )
 
 
-def _gauss_seidel_sweeper(mdp: FiniteMDP, blocks: int) -> Callable[[np.ndarray], float]:
+def _jacobi_sweeper(mdp: FiniteMDP) -> Callable[[np.ndarray], tuple[np.ndarray, float]]:
+    """One synchronous Bellman sweep ``V <- max_a r + gamma P V`` with its residual.
+
+    gamma and the terminal mask are folded into the matrix once, so a sweep is
+    one sparse product, one max over actions and one residual pass.
+    """
+    A, S = mdp.num_actions, mdp.num_states
+    live = np.tile((~mdp.terminal).astype(float), A)
+    P = mdp.P_stacked
+    if sp.issparse(P):
+        Pg = sp.csr_matrix(sp.diags(mdp.gamma * live) @ P)
+    else:
+        Pg = (mdp.gamma * live)[:, None] * np.asarray(P)
+    r = (mdp.R_sa * (~mdp.terminal)).ravel()
+    work = np.empty(S)
+
+    def sweep(V: np.ndarray) -> tuple[np.ndarray, float]:
+        Q = Pg @ V
+        Q += r
+        V_new = Q.reshape(A, S).max(axis=0)
+        if not S:
+            return V_new, 0.0
+        np.subtract(V_new, V, out=work)
+        np.abs(work, out=work)
+        return V_new, float(work.max())
+
+    return sweep
+
+
+def _gauss_seidel_sweeper(
+    mdp: FiniteMDP, blocks: int
+) -> Callable[[np.ndarray], tuple[np.ndarray, float]]:
     """Build an in-place sweep over blocks of states (vectorized inside each block)."""
     if int(blocks) < 1:
         raise ConfigError(f"blocks must be a positive integer, got {blocks!r}.")
@@ -517,7 +544,7 @@ def _gauss_seidel_sweeper(mdp: FiniteMDP, blocks: int) -> Callable[[np.ndarray],
         )
     g = mdp.gamma
 
-    def sweep(V: np.ndarray) -> float:
+    def sweep(V: np.ndarray) -> tuple[np.ndarray, float]:
         delta = 0.0
         for idx, sub, r in plan:
             q = np.asarray(sub @ V).reshape(A, idx.size)
@@ -528,7 +555,7 @@ def _gauss_seidel_sweeper(mdp: FiniteMDP, blocks: int) -> Callable[[np.ndarray],
             if d > delta:
                 delta = float(d)
             V[idx] = new
-        return delta
+        return V, delta
 
     return sweep
 
