@@ -529,6 +529,11 @@ def sample_start(mdp: FiniteMDP, rng: np.random.Generator, size: int | None = No
     if cum is None:
         cum = np.cumsum(mdp.start)
         mdp.__dict__["_start_cum"] = cum
+        support = np.flatnonzero(mdp.start > 0)
+        mdp.__dict__["_start_only"] = int(support[0]) if support.size == 1 else None
+    only = mdp.__dict__["_start_only"]
+    if only is not None:  # a single start state needs no draw
+        return np.full(1 if size is None else size, only, dtype=np.int64)
     u = rng.random(1 if size is None else size) * cum[-1]
     out = np.minimum(np.searchsorted(cum, u, side="right"), mdp.num_states - 1)
     return out.astype(np.int64)
