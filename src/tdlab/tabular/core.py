@@ -145,7 +145,7 @@ class GymBatch:
         if not isinstance(env.observation_space, spaces.Discrete):
             raise ConfigError(
                 f"tabular methods need a Discrete observation space; {env_name(env)} has "
-                f"{env.observation_space}. Use a deep agent (dqn, ppo) or discretize the observations."
+                f"{env.observation_space}. Discretize the observations (for example with a Gymnasium wrapper); deep agents for Box observations are not in tdlab yet."
             )
         if not isinstance(env.action_space, spaces.Discrete):
             raise ConfigError(
