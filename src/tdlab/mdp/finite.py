@@ -445,6 +445,9 @@ class _Sampler:
     of (state, action) pairs is sampled with one ``searchsorted`` and no Python loop.
     """
 
+    #: Use the padded per-row table when no row has more successors than this.
+    PADDED_MAX_SUCCESSORS = 16
+
     def __init__(self, mdp: FiniteMDP) -> None:
         csr = sp.csr_matrix(mdp.P_stacked, dtype=float, copy=True)  # never touch the model
         csr.sort_indices()
@@ -477,6 +480,21 @@ class _Sampler:
         self.row_total = np.where(self.empty, 0.0, self.cum[np.maximum(hi - 1, 0)] - self.row_base)
         self.row_last = np.maximum(hi - 1, 0).astype(np.int64)
         self.indices64 = self.indices.astype(np.int64)
+        # Rows with few successors (grids, toy text) sample faster from a padded
+        # (rows, k) table of within-row cumulative probabilities than by a binary
+        # search over all of P: one gather and one comparison per draw.
+        deg = hi - lo
+        k = int(deg.max()) if deg.size else 0
+        self.padded: np.ndarray | None = None
+        if 0 < k <= self.PADDED_MAX_SUCCESSORS:
+            rows = np.repeat(np.arange(deg.size), deg)
+            within = np.arange(csr.nnz) - np.repeat(lo, deg)
+            C = np.full((deg.size, k), 2.0)  # 2 > any u: never counted
+            tot = np.where(self.row_total > 0, self.row_total, 1.0)
+            C[rows, within] = (self.cum - np.repeat(self.row_base, deg)) / np.repeat(tot, deg)
+            C[np.flatnonzero(deg > 0), deg[deg > 0] - 1] = 1.0  # exactly 1: u < 1 never passes it
+            self.padded = C
+            self.row_lo = lo.astype(np.int64)
 
     def sample(self, s: np.ndarray, a: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         row = a * self.S + s
@@ -486,11 +504,14 @@ class _Sampler:
                 f"cannot sample a transition from state {int(s[bad])} under action {int(a[bad])}: "
                 f"its row of P is empty (a terminal state)."
             )
-        target = u * self.row_total[row]
-        target += self.row_base[row]
-        pos = np.searchsorted(self.cum, target, side="right")
-        # Rounding can land one past the row's last entry; never below its first.
-        np.minimum(pos, self.row_last[row], out=pos)
+        if self.padded is not None:
+            pos = self.row_lo[row] + (self.padded[row] <= u[:, None]).sum(axis=1)
+        else:
+            target = u * self.row_total[row]
+            target += self.row_base[row]
+            pos = np.searchsorted(self.cum, target, side="right")
+            # Rounding can land one past the row's last entry; never below its first.
+            np.minimum(pos, self.row_last[row], out=pos)
         nxt = self.indices64[pos]
         rew = self.R_sa[a, s] if self.reward is None else self.reward[pos]
         self.last_prob = self.data[pos]

@@ -96,10 +96,7 @@ class OneStepTD:
     def step(self, s, a, r, s2, terminated, truncated, active) -> np.ndarray:
         runs = self.runs
         eps = self._value(self.epsilon)
-        alpha = (
-            np.asarray(self.alpha(self.agent.counter(self.config.schedule_unit)), dtype=float)
-            * active
-        )
+        alpha = np.asarray(self._value(self.alpha) * active, dtype=float)
         live = (~terminated).astype(float)
         g = self.gamma
         if self.name == "sarsa":
