@@ -44,6 +44,7 @@ from tdlab.errors import ConfigError, TdlabError, suggest
 from tdlab.run import envs as _envs
 from tdlab.run.config import parse_value
 from tdlab.run.envs import make_env, tdlab_ids, time_limit_of, toy_text_ids
+from tdlab.run.files import jsonable
 
 #: Gymnasium's toy-text environments that publish an exact transition table.
 #: Taxi's version is looked up in the installed Gymnasium (see :func:`toy_text_ids`).
@@ -553,7 +554,7 @@ def cmd_solve(args: argparse.Namespace) -> int:
         if grid is not None:
             out["grid"] = grid.to_dict()
         if trace is not None:
-            out["trace"] = [_jsonable(rec) for rec in trace]
+            out["trace"] = [jsonable(rec) for rec in trace]
         out["plot"] = None if plot_path is None else str(plot_path)
         _print_json(out)
         if plot_path is not None:
@@ -877,23 +878,8 @@ def cmd_plot(args: argparse.Namespace) -> int:
 
 
 # ---------------------------------------------------------------------- output
-def _jsonable(x: Any) -> Any:
-    """Arrays to lists, numpy scalars to Python, non-finite floats to None (valid JSON)."""
-    if isinstance(x, dict):
-        return {str(k): _jsonable(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_jsonable(v) for v in x]
-    if isinstance(x, np.ndarray):
-        return _jsonable(x.tolist())
-    if isinstance(x, np.generic):
-        return _jsonable(x.item())
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    return x
-
-
 def _print_json(obj: dict[str, Any]) -> None:
-    sys.stdout.write(json.dumps(_jsonable(obj), allow_nan=False) + "\n")
+    sys.stdout.write(json.dumps(jsonable(obj), allow_nan=False) + "\n")
     sys.stdout.flush()
 
 

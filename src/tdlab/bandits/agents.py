@@ -45,7 +45,8 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from tdlab.bandits.testbed import BanditBatch, Batch, env_name, make_batch
+from tdlab.bandits.testbed import BanditBatch, Batch, make_batch
+from tdlab.envs.base import env_name
 from tdlab.errors import ConfigError
 from tdlab.explore import (
     epsilon_greedy,

@@ -31,13 +31,8 @@ from typing import Any, Protocol
 import numpy as np
 
 from tdlab.envs.bandit import BanditEnv
+from tdlab.envs.base import env_name
 from tdlab.errors import ConfigError
-
-
-def env_name(env: Any) -> str:
-    """The env's id, or its class name when it has no Gymnasium spec."""
-    spec = getattr(env, "spec", None)
-    return getattr(spec, "id", None) or type(getattr(env, "unwrapped", env)).__name__
 
 
 def is_testbed(env: Any) -> bool:

@@ -15,6 +15,12 @@ from gymnasium import spaces
 from tdlab.mdp.finite import FiniteMDP, sample_start, sample_transitions
 
 
+def env_name(env: Any) -> str:
+    """The env's Gymnasium id, or its class name when it has no spec (for messages)."""
+    spec = getattr(env, "spec", None)
+    return getattr(spec, "id", None) or type(getattr(env, "unwrapped", env)).__name__
+
+
 class FiniteEnv(gym.Env):
     """Base class of tdlab's finite environments.
 

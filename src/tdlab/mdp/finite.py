@@ -161,7 +161,7 @@ class FiniteMDP:
         return mask
 
     def _check_probabilities(self) -> None:
-        S, A = self.num_states, self.num_actions
+        A = self.num_actions
         P = self._P
         data = cast(sp.csr_matrix, P).data if sp.issparse(P) else P
         if not np.all(np.isfinite(data)):
@@ -180,7 +180,6 @@ class FiniteMDP:
                 f"the row of P for {self._where(row)} sums to {sums[row]:.10g}; "
                 f"every row P[a, s, :] must sum to 1."
             )
-        del S
 
     def _first_bad_row(self, pred: Any) -> int:
         P = self._P
@@ -300,26 +299,11 @@ class FiniteMDP:
 
     def unable_to_terminate(self, policy: np.ndarray | None = None) -> np.ndarray:
         """Boolean mask of the states from which no terminal state is reachable."""
-        S = self.num_states
-        if not self.terminal.any():
-            return np.ones(S, dtype=bool)
         if policy is None:
             G = self.transition_graph()
         else:
             G = sp.csr_matrix(self.policy_matrix(policy) != 0, dtype=float)
-        # Reverse reachability from a virtual sink fed by every terminal state.
-        G = sp.csr_matrix(G, dtype=float)
-        term = np.flatnonzero(self.terminal)
-        sink_col = sp.csr_matrix(
-            (np.ones(term.size), (term, np.zeros(term.size, int))), shape=(S, 1)
-        )
-        full = sp.bmat([[G, sink_col], [None, sp.csr_matrix((1, 1))]], format="csr")
-        order = csgraph.breadth_first_order(
-            full.T.tocsr(), S, directed=True, return_predecessors=False
-        )
-        reach = np.zeros(S + 1, dtype=bool)
-        reach[order] = True
-        return ~reach[:S]
+        return ~np.isfinite(hops_to(G, self.terminal))
 
     # ------------------------------------------------------------------ access
     @property
@@ -436,6 +420,29 @@ class FiniteMDP:
             f"FiniteMDP(states={self.num_states}, actions={self.num_actions}, gamma={self.gamma}, "
             f"terminal={int(self.terminal.sum())}, {kind}, nnz={self.nnz})"
         )
+
+
+def hops_to(G: Any, targets: np.ndarray) -> np.ndarray:
+    """Fewest edges of the graph ``G`` from each node to a node of ``targets``.
+
+    Args:
+        G: ``(n, n)`` adjacency matrix (nonzero = edge), dense or sparse.
+        targets: boolean mask of shape ``(n,)``.
+
+    Returns:
+        Distances of shape ``(n,)``, ``inf`` where no target is reachable. One
+        breadth-first search on the reversed graph from a virtual node joined
+        to every target, so it costs O(edges).
+    """
+    n = G.shape[0]
+    t = np.flatnonzero(targets)
+    if t.size == 0:
+        return np.full(n, np.inf)
+    sink = sp.csr_matrix((np.ones(t.size), (t, np.zeros(t.size, int))), shape=(n, 1))
+    full = sp.bmat(
+        [[sp.csr_matrix(G, dtype=float), sink], [None, sp.csr_matrix((1, 1))]], format="csr"
+    )
+    return csgraph.shortest_path(full.T.tocsr(), unweighted=True, indices=n, directed=True)[:n]
 
 
 class _Sampler:

@@ -39,10 +39,9 @@ from typing import Any
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
-from scipy.sparse import csgraph
 
 from tdlab.errors import ConfigError, MDPError, UnknownNameError, suggest
-from tdlab.mdp.finite import FiniteMDP
+from tdlab.mdp.finite import FiniteMDP, hops_to
 
 #: Relative tolerance under which two action values count as tied.
 TIE_RTOL = 1e-9
@@ -235,13 +234,7 @@ def distance_order(mdp: FiniteMDP) -> np.ndarray:
     S = mdp.num_states
     if not mdp.terminal.any():
         return np.arange(S)
-    G = mdp.transition_graph()
-    term = np.flatnonzero(mdp.terminal)
-    # Distances on the reversed graph from a virtual node joined to every terminal.
-    sink = sp.csr_matrix((np.ones(term.size), (term, np.zeros(term.size, int))), shape=(S, 1))
-    full = sp.bmat([[G, sink], [None, sp.csr_matrix((1, 1))]], format="csr")
-    dist = csgraph.shortest_path(full.T.tocsr(), unweighted=True, indices=S, directed=True)
-    d = dist[:S]
+    d = hops_to(mdp.transition_graph(), mdp.terminal)
     return np.lexsort((np.arange(S), d))
 
 
@@ -391,28 +384,14 @@ def start_value(mdp: FiniteMDP, policy: np.ndarray) -> float:
     G = sp.csr_matrix(P_pi)
     G = sp.diags((~mdp.terminal).astype(float)) @ G
     S = mdp.num_states
-    src = np.flatnonzero(mdp.start > 0)
-    sink = sp.csr_matrix((np.ones(src.size), (np.zeros(src.size, int), src)), shape=(1, S))
-    full = sp.bmat([[sp.csr_matrix((1, 1)), sink], [None, G]], format="csr")
-    order = csgraph.breadth_first_order(full, 0, directed=True, return_predecessors=False)
-    reach = np.zeros(S, dtype=bool)
-    reach[order[order > 0] - 1] = True
+    # States the policy can reach from the start: paths to a start state in G^T.
+    reach = np.isfinite(hops_to(sp.csr_matrix(G.T), mdp.start > 0))
     sub_terminal = mdp.terminal[reach]
     idx = np.flatnonzero(reach)
     if mdp.gamma == 1.0:
         # Can every reachable state reach a terminal state under the policy?
-        Gr = G[idx][:, idx]
-        term = np.flatnonzero(sub_terminal)
-        n = idx.size
-        col = sp.csr_matrix((np.ones(term.size), (term, np.zeros(term.size, int))), shape=(n, 1))
-        aug = sp.bmat([[Gr, col], [None, sp.csr_matrix((1, 1))]], format="csr")
-        back = csgraph.breadth_first_order(
-            aug.T.tocsr(), n, directed=True, return_predecessors=False
-        )
-        ok = np.zeros(n + 1, dtype=bool)
-        ok[back] = True
-        if not ok[:n].all():
-            stuck = ~ok[:n]
+        stuck = ~np.isfinite(hops_to(G[idx][:, idx], sub_terminal))
+        if stuck.any():
             if np.all(r_pi[idx][stuck] <= 0) and np.any(r_pi[idx][stuck] < 0):
                 return -np.inf
             raise MDPError(
@@ -567,15 +546,7 @@ def _initial_proper_policy(mdp: FiniteMDP) -> np.ndarray:
     closer (in breadth-first distance) to a terminal state.
     """
     S, A = mdp.num_states, mdp.num_actions
-    order = distance_order(mdp)
-    rank = np.empty(S, dtype=np.int64)
-    rank[order] = np.arange(S)
-    # Distance in BFS layers: recompute exactly.
-    G = mdp.transition_graph()
-    term = np.flatnonzero(mdp.terminal)
-    sink = sp.csr_matrix((np.ones(term.size), (term, np.zeros(term.size, int))), shape=(S, 1))
-    full = sp.bmat([[G, sink], [None, sp.csr_matrix((1, 1))]], format="csr")
-    dist = csgraph.shortest_path(full.T.tocsr(), unweighted=True, indices=S, directed=True)[:S]
+    dist = hops_to(mdp.transition_graph(), mdp.terminal)
     best = np.full(S, np.inf)
     policy = np.zeros(S, dtype=np.int64)
     P = sp.csr_matrix(mdp.P_stacked)

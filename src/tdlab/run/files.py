@@ -14,6 +14,7 @@ checkpoint (see :mod:`tdlab.run.harness`).
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import secrets
 from collections.abc import Callable, Iterable, Sequence
@@ -178,3 +179,18 @@ def read_csv(path: Path, fields: Sequence[str] | None = None) -> tuple[tuple[str
                 f"{path} line {k} is malformed ({line[:60]!r}); expected {n} numbers."
             ) from None
     return head, np.asarray(parsed, dtype=float).reshape(-1, n)
+
+
+def jsonable(x: Any) -> Any:
+    """Arrays to lists, numpy scalars to Python, non-finite floats to None (valid JSON)."""
+    if isinstance(x, dict):
+        return {str(k): jsonable(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [jsonable(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return jsonable(x.tolist())
+    if isinstance(x, np.generic):
+        return jsonable(x.item())
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    return x

@@ -69,6 +69,7 @@ from tdlab.run.files import (
     episode_rows_text,
     eval_rows_text,
     header,
+    jsonable,
 )
 from tdlab.run.progress import NullProgress, RichProgress
 
@@ -636,9 +637,7 @@ class Experiment:
         dp = _dp_solution(agent, self.family)
         plots = self._plots(dp) if self.draw else {}
         summary = self._summary(final, dp, plots)
-        atomic_write_text(
-            self.dir / "summary.json", json.dumps(_jsonable(summary), indent=2) + "\n"
-        )
+        atomic_write_text(self.dir / "summary.json", json.dumps(jsonable(summary), indent=2) + "\n")
         return summary
 
     def _plots(self, dp: Any) -> dict[str, str]:
@@ -844,20 +843,6 @@ def _bandit_numbers(agent: Any) -> dict[str, Any]:
         "regret": float(c["regret"][-1]) if T and np.isfinite(c["regret"][-1]) else None,
         "last_fraction": "final_* average the last 10% of steps",
     }
-
-
-def _jsonable(x: Any) -> Any:
-    if isinstance(x, dict):
-        return {str(k): _jsonable(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_jsonable(v) for v in x]
-    if isinstance(x, np.ndarray):
-        return _jsonable(x.tolist())
-    if isinstance(x, np.generic):
-        return _jsonable(x.item())
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    return x
 
 
 def _version() -> str:

@@ -37,6 +37,7 @@ from typing import Any, ClassVar, Protocol
 
 import numpy as np
 
+from tdlab.envs.base import env_name
 from tdlab.errors import ConfigError
 from tdlab.mdp.finite import FiniteMDP, sample_start, sample_transitions
 
@@ -53,11 +54,6 @@ def time_limit(env: Any) -> int | None:
     spec = getattr(env, "spec", None)
     steps = getattr(spec, "max_episode_steps", None)
     return None if steps is None else int(steps)
-
-
-def env_name(env: Any) -> str:
-    spec = getattr(env, "spec", None)
-    return getattr(spec, "id", None) or type(getattr(env, "unwrapped", env)).__name__
 
 
 class ModelBatch:
