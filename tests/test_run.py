@@ -219,7 +219,7 @@ def test_greedy_eval_is_exact_on_a_deterministic_env():
 
     import gymnasium as gym
 
-    def act(run, obs):
+    def act(run, obs, info):
         return int(policy[run, int(obs)])
 
     G2, L2, cut2 = evaluate_gym(lambda: gym.make(CLIFF), act, 2, 4, eval_rng(0, 1), 500)

@@ -134,6 +134,15 @@ register(
     "gradient bandit with a reward baseline (S&B 2.8)",
 )
 
+# Deep value-based (tdlab.deep, tdlab.fqi; the deep and fqi extras)
+register(
+    "dqn",
+    "deep",
+    "tdlab.deep.dqn",
+    "build",
+    "deep Q-network with double, dueling, prioritized and n-step switches (Mnih et al. 2015)",
+)
+
 
 def algorithm_info(name: str) -> AlgoInfo:
     """Look up an algorithm, or raise naming the valid ones and the closest match."""

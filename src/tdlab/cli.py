@@ -22,6 +22,9 @@ Examples::
     tdlab plot runs/q runs/s --out cliff.png
     tdlab train --resume runs/q
     tdlab eval runs/q --episodes 100 --json
+    tdlab eval runs/q --video cliff.gif
+    tdlab train dqn CartPole-v1 --steps 50000 --run-dir runs/dqn
+    tdlab export runs/dqn --onnx cartpole.onnx --torchscript cartpole.pt
     tdlab train ucb tdlab/Bandit-v0 --runs 2000 --steps 1000
 """
 
@@ -153,6 +156,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p_solve.set_defaults(func=cmd_solve)
     _add_run_commands(sub)
+    _add_export_command(sub)
     return parser
 
 
@@ -197,6 +201,12 @@ def _add_run_commands(sub: Any) -> None:
         default=None,
         metavar="N",
         help="parallel envs per run (deep agents; tabular and bandit agents take 1)",
+    )
+    p_train.add_argument(
+        "--device",
+        default=None,
+        metavar="DEV",
+        help="torch device for deep agents: cpu (default), cuda, cuda:N, mps or auto",
     )
     p_train.add_argument("--config", default=None, metavar="FILE.toml", help="a run config")
     p_train.add_argument(
@@ -256,7 +266,13 @@ def _add_run_commands(sub: Any) -> None:
         "--checkpoint", choices=("last", "best"), default="last", help="which checkpoint"
     )
     p_eval.add_argument("--seed", type=int, default=None, metavar="S", help="evaluation seed")
-    p_eval.add_argument("--video", default=None, metavar="FILE", help="(not supported yet)")
+    p_eval.add_argument(
+        "--video",
+        default=None,
+        metavar="FILE",
+        help="record greedy episodes (--episodes N, default 1) of run 0 to FILE (.mp4 or .gif) "
+        "instead of scoring; prints their returns (.mp4 needs pip install 'tdlab[video]')",
+    )
     p_eval.add_argument("--json", action="store_true", help="print one JSON object")
     p_eval.set_defaults(func=cmd_eval)
 
@@ -686,6 +702,19 @@ def cmd_algos(args: argparse.Namespace) -> int:
     return 0
 
 
+def _is_deep(args: argparse.Namespace) -> bool:
+    """Whether the run being started or resumed uses a deep (torch or scikit-learn) agent."""
+    from tdlab.agents import ALGORITHMS
+
+    algo = args.algo
+    if algo is None and args.config is not None:
+        from tdlab.run.config import read_config_file
+
+        algo = read_config_file(args.config).get("algo")
+    info = ALGORITHMS.get(str(algo)) if algo is not None else None
+    return info is not None and info.family == "deep"
+
+
 def cmd_train(args: argparse.Namespace) -> int:
     """``tdlab train``: the harness (:func:`tdlab.run.train`) and its summary."""
     from tdlab.run.harness import train
@@ -694,11 +723,25 @@ def cmd_train(args: argparse.Namespace) -> int:
         _positive("--" + flag.replace("_", "-"), getattr(args, flag))
     if args.seed is not None and args.seed < 0:
         raise ConfigError(f"--seed must be an integer >= 0, got {args.seed}.")
-    if args.num_envs is not None and args.num_envs != 1:
-        raise ConfigError(
-            f"--num-envs {args.num_envs}: tabular and bandit agents learn --runs R independent "
-            f"runs at once instead of parallel envs; --num-envs applies to deep agents."
-        )
+    overrides = list(args.set)
+    deep = _is_deep(args)
+    if args.num_envs is not None:
+        _positive("--num-envs", args.num_envs)
+        if deep:
+            overrides.append(f"num_envs={args.num_envs}")
+        elif args.num_envs != 1:
+            raise ConfigError(
+                f"--num-envs {args.num_envs}: tabular and bandit agents learn --runs R "
+                f"independent runs at once instead of parallel envs; --num-envs applies to deep "
+                f"agents."
+            )
+    if args.device is not None:
+        if not deep:
+            raise ConfigError(
+                f"--device {args.device} applies to deep agents (dqn, ppo, ...); tabular and "
+                "bandit agents run on numpy."
+            )
+        overrides.append(f"device={json.dumps(args.device)}")
     if args.target_return is not None and not math.isfinite(args.target_return):
         raise ConfigError(f"--target-return must be a finite number, got {args.target_return}.")
     if args.resume is None and (args.algo is None or args.env_id is None):
@@ -716,7 +759,7 @@ def cmd_train(args: argparse.Namespace) -> int:
             seed=args.seed,
             runs=args.runs,
             config=args.config,
-            overrides=list(args.set),
+            overrides=overrides,
             run_dir=args.run_dir,
             resume=args.resume,
             target_return=args.target_return,
@@ -806,10 +849,7 @@ def cmd_eval(args: argparse.Namespace) -> int:
     from tdlab.run.harness import evaluate_run
 
     if args.video is not None:
-        raise ConfigError(
-            "--video is not supported for tabular runs yet; drop it (tdlab eval RUN_DIR "
-            "[--episodes N] scores the saved policy)."
-        )
+        return _eval_video(args)
     _positive("--episodes", args.episodes)
     if args.seed is not None and args.seed < 0:
         raise ConfigError(f"--seed must be an integer >= 0, got {args.seed}.")
@@ -836,6 +876,126 @@ def cmd_eval(args: argparse.Namespace) -> int:
             ("time", f"{out['eval_s']:.3g} s"),
         ]
     )
+    return 0
+
+
+def _eval_video(args: argparse.Namespace) -> int:
+    """``tdlab eval RUN_DIR --video FILE``: record greedy episodes instead of scoring them."""
+    from tdlab.run.export import record_video
+
+    _positive("--episodes", args.episodes)
+    if args.seed is not None and args.seed < 0:
+        raise ConfigError(f"--seed must be an integer >= 0, got {args.seed}.")
+    with _log_to_stderr():
+        out = record_video(
+            args.run_dir,
+            args.video,
+            checkpoint=args.checkpoint,
+            seed=args.seed,
+            episodes=1 if args.episodes is None else args.episodes,
+        )
+    if args.json:
+        _print_json(out)
+        return 0
+    n = out["episodes"]
+    returns = ", ".join(_fmt(r) for r in out["returns"])
+    text = f"{returns} (length {', '.join(str(k) for k in out['lengths'])})"
+    if n > 1:
+        text = f"mean {_fmt(out['return'])} over {n} greedy episodes: {text}"
+    if out["truncated"]:
+        text += f"; {out['truncated']} did not end and were cut"
+    _print_lines(
+        [
+            (
+                "",
+                f"{out['algo']} on {out['env']}, step {out['step']:,} "
+                f"(checkpoints/{out['checkpoint']}.npz)",
+            ),
+            (
+                "video",
+                f"{out['path']} ({out['frames']} frames at {out['fps']:g} fps, "
+                f"{out['frames'] / out['fps']:.3g} s)",
+            ),
+            ("return", text),
+        ]
+    )
+    return 0
+
+
+def _add_export_command(sub: Any) -> None:
+    """The ``export`` subcommand."""
+    p_export = sub.add_parser(
+        "export",
+        help="export a deep run's policy network to ONNX and/or TorchScript",
+        description="Write a deep run's policy network as an ONNX model and/or a TorchScript "
+        "module with a dynamic batch axis, then load the file back and check that it gives the "
+        "network's outputs on observations from the env.",
+        epilog=(
+            "The exported graph takes a float32 (uint8 for images) observation batch named "
+            "'obs' of shape (batch, *obs_shape) and returns the network's output; for "
+            "discrete-action agents that is Q-values (dqn) or action logits, and the greedy "
+            "action is argmax of the output over its last axis. Tabular runs have no network "
+            "(their policy is the greedy table in the checkpoint). --onnx needs "
+            "pip install 'tdlab[export]'."
+        ),
+    )
+    p_export.add_argument("run_dir", metavar="RUN_DIR")
+    p_export.add_argument("--onnx", default=None, metavar="FILE", help="write an ONNX model")
+    p_export.add_argument(
+        "--torchscript", default=None, metavar="FILE", help="write a TorchScript module (.pt)"
+    )
+    p_export.add_argument(
+        "--checkpoint", choices=("last", "best"), default="last", help="which checkpoint"
+    )
+    p_export.add_argument("--json", action="store_true", help="print one JSON object")
+    p_export.set_defaults(func=cmd_export)
+
+
+def cmd_export(args: argparse.Namespace) -> int:
+    """``tdlab export``: a deep run's policy network as ONNX / TorchScript, parity-checked."""
+    from tdlab.run.export import export_run
+
+    if args.onnx is None and args.torchscript is None:
+        raise ConfigError(
+            "export needs --onnx FILE and/or --torchscript FILE (e.g. tdlab export RUN_DIR "
+            "--onnx policy.onnx)."
+        )
+    with _log_to_stderr():
+        out = export_run(
+            args.run_dir, onnx=args.onnx, torchscript=args.torchscript, checkpoint=args.checkpoint
+        )
+    if args.json:
+        _print_json(out)
+        return 0
+    i, o = out["input"], out["output"]
+
+    def shape(s: list[Any]) -> str:
+        return "(" + ", ".join(str(d) for d in s) + ")"
+
+    lines = [
+        (
+            "",
+            f"{out['algo']} on {out['env']}, step {out['step']:,} "
+            f"(checkpoints/{out['checkpoint']}.npz)",
+        ),
+        ("input", f"{i['name']}: {i['dtype']} {shape(i['shape'])}"),
+        ("output", f"{o['name']}: {o['dtype']} {shape(o['shape'])}, {o['meaning']}"),
+    ]
+    for fmt, label in (("torchscript", "TorchScript"), ("onnx", "ONNX")):
+        e = out.get(fmt)
+        if e is None:
+            continue
+        text = f"{e['path']} ({e['bytes'] / 1024:.1f} KiB"
+        text += f", opset {e['opset']})" if fmt == "onnx" else ")"
+        if e["max_abs_error"] is None:
+            text += "; not checked (onnxruntime is not installed)"
+        else:
+            text += (
+                f"; matches the network to {e['max_abs_error']:.2g} on "
+                f"{out['parity_observations']} observations"
+            )
+        lines.append((label, text))
+    _print_lines(lines)
     return 0
 
 

@@ -106,6 +106,7 @@ class ReplayBuffer:
         action_shape: int | Sequence[int] = (),
         action_dtype: npt.DTypeLike = np.int64,
         n_envs: int = 1,
+        mask_dim: int | None = None,
     ) -> None:
         self.capacity = _check_capacity(capacity)
         self.n_envs = _check_capacity(n_envs, "n_envs")
@@ -126,6 +127,10 @@ class ReplayBuffer:
             "truncated": np.zeros(c, dtype=bool),
             "discount": np.zeros(c, dtype=np.float32),
         }
+        # Legal actions in next_obs (``info["action_mask"]``), for the max of a masked target.
+        self.mask_dim = None if mask_dim is None else _check_capacity(mask_dim, "mask_dim")
+        if self.mask_dim is not None:
+            self._data["next_mask"] = np.zeros((c, self.mask_dim), dtype=bool)
         self.pos = 0  # the slot the next transition goes to
         self.size = 0  # how many slots hold a transition
 
@@ -158,6 +163,8 @@ class ReplayBuffer:
         terminated: Any,
         truncated: Any,
         discount: Any,
+        next_mask: Any = None,
+        check: bool = True,
     ) -> np.ndarray:
         """Store a batch of ``B`` transitions (one vector-env step has ``B = n_envs``).
 
@@ -171,6 +178,10 @@ class ReplayBuffer:
             truncated: ``(B,)`` bools: cut by a time limit (the target still bootstraps).
             discount: ``(B,)`` or a scalar in ``[0, 1]``: what multiplies the bootstrap
                 value, ``gamma`` for 1-step transitions, ``gamma ** m`` for m-step ones.
+            next_mask: ``(B, mask_dim)`` bools, the legal actions in ``next_obs``; required
+                when the buffer was made with ``mask_dim`` and refused otherwise.
+            check: validate shapes and values (a caller that produced the arrays itself,
+                such as an agent's own loop, may skip it).
 
         Returns:
             int64 ``(B,)``: the slots written (prioritized replay sets their priorities).
@@ -179,6 +190,10 @@ class ReplayBuffer:
             ConfigError: a shape that does not match, a non-finite reward, a discount
                 outside ``[0, 1]``, or more transitions than ``capacity`` at once.
         """
+        if not check:
+            return self._write(
+                obs, action, reward, next_obs, terminated, truncated, discount, next_mask
+            )
         obs, next_obs = np.asarray(obs), np.asarray(next_obs)
         batch = obs.shape[0] if obs.ndim == len(self.obs_shape) + 1 else -1
         for name, arr in (("obs", obs), ("next_obs", next_obs)):
@@ -220,18 +235,59 @@ class ReplayBuffer:
                 f"discount must lie in [0, 1], got {float(disc[k])!r} at position {k}."
             )
 
-        idx = (self.pos + np.arange(batch)) % self.capacity
+        if (next_mask is None) != (self.mask_dim is None):
+            raise ConfigError(
+                "next_mask must be given exactly when the buffer stores masks "
+                f"(mask_dim = {self.mask_dim})."
+            )
+        if next_mask is not None:
+            next_mask = np.asarray(next_mask, dtype=bool)
+            if next_mask.shape != (batch, self.mask_dim):
+                raise ConfigError(
+                    f"next_mask must have shape {(batch, self.mask_dim)}, got {next_mask.shape}."
+                )
+        return self._write(
+            obs,
+            action,
+            reward_f,
+            next_obs,
+            vectors["terminated"],
+            vectors["truncated"],
+            disc,
+            next_mask,
+        )
+
+    def _write(
+        self,
+        obs: Any,
+        action: Any,
+        reward: Any,
+        next_obs: Any,
+        terminated: Any,
+        truncated: Any,
+        discount: Any,
+        next_mask: Any,
+    ) -> np.ndarray:
+        batch = len(obs)
+        if self.pos + batch <= self.capacity:  # the usual case: one contiguous slice
+            idx: Any = slice(self.pos, self.pos + batch)
+            slots = np.arange(self.pos, self.pos + batch)
+        else:
+            slots = (self.pos + np.arange(batch)) % self.capacity
+            idx = slots
         d = self._data
+        if next_mask is not None:
+            d["next_mask"][idx] = next_mask
         d["obs"][idx] = obs
         d["action"][idx] = action
-        d["reward"][idx] = reward_f
+        d["reward"][idx] = reward
         d["next_obs"][idx] = next_obs
-        d["terminated"][idx] = vectors["terminated"]
-        d["truncated"][idx] = vectors["truncated"]
-        d["discount"][idx] = disc
+        d["terminated"][idx] = terminated
+        d["truncated"][idx] = truncated
+        d["discount"][idx] = discount
         self.pos = (self.pos + batch) % self.capacity
         self.size = min(self.size + batch, self.capacity)
-        return idx
+        return slots
 
     # ------------------------------------------------------------------ reading
     def sample(self, batch_size: int, rng: np.random.Generator) -> dict[str, np.ndarray]:
@@ -286,7 +342,10 @@ class ReplayBuffer:
                 f"saved replay buffer has inconsistent pos = {pos}, size = {size} "
                 f"for capacity {capacity}."
             )
-        arrays = {name: np.asarray(state[name]) for name in FIELDS}
+        names = [*FIELDS, *(["next_mask"] if self.mask_dim is not None else [])]
+        if "next_mask" in names and "next_mask" not in state:
+            raise ConfigError("replay buffer state is missing ['next_mask'].")
+        arrays = {name: np.asarray(state[name]) for name in names}
         for name, arr in arrays.items():
             want = (size, *self._data[name].shape[1:])
             if arr.shape != want:
@@ -358,6 +417,7 @@ class NStepAccumulator:
         terminated: Any,
         truncated: Any,
         mask: Any = None,
+        next_mask: Any = None,
     ) -> dict[str, np.ndarray]:
         """Add one vector-env step; return the n-step transitions it completes.
 
@@ -369,6 +429,8 @@ class NStepAccumulator:
             mask: optional ``(n_envs,)`` bools; envs where it is False are skipped. Under
                 Gymnasium's next-step autoreset, pass ``~done_last_step`` to drop the
                 step from a final observation to the reset one.
+            next_mask: optional ``(n_envs, A)`` legal actions in ``next_obs``; passed
+                through as ``next_mask`` of the completed transitions.
 
         Returns:
             A dict with the :data:`FIELDS` keys (``reward`` and ``discount`` in float64),
@@ -440,6 +502,8 @@ class NStepAccumulator:
             "truncated": truncated[env_i],
             "discount": self.gamma ** steps.astype(np.float64),
         }
+        if next_mask is not None:
+            out["next_mask"] = np.asarray(next_mask, dtype=bool)[env_i]
 
         self._count[done] = 0
         if full.any():  # slide full windows left by one step
@@ -488,6 +552,7 @@ class PrioritizedReplayBuffer:
         action_shape: int | Sequence[int] = (),
         action_dtype: npt.DTypeLike = np.int64,
         n_envs: int = 1,
+        mask_dim: int | None = None,
         *,
         alpha: float = 0.6,
         beta0: float = 0.4,
@@ -501,7 +566,7 @@ class PrioritizedReplayBuffer:
             raise ConfigError(f"eps must be a finite number > 0, got {eps!r}.")
         self.eps = float(eps)
         self.buffer = ReplayBuffer(
-            capacity, obs_shape, obs_dtype, action_shape, action_dtype, n_envs
+            capacity, obs_shape, obs_dtype, action_shape, action_dtype, n_envs, mask_dim
         )
         self.capacity = self.buffer.capacity
         self.tree = SumTree(self.capacity)

@@ -62,6 +62,7 @@ RUN_KEYS = (
 #: Training targets used when neither steps nor episodes is given.
 DEFAULT_EPISODES = 500
 DEFAULT_BANDIT_STEPS = 1000
+DEFAULT_DEEP_STEPS = 100_000
 
 
 def parse_value(raw: str) -> Any:

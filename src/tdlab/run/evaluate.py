@@ -127,7 +127,7 @@ def evaluate_model(
 
 def evaluate_gym(
     make_env: Callable[[], Any],
-    act: Callable[[int, Any], int],
+    act: Callable[[int, Any, dict[str, Any]], Any],
     runs: int,
     episodes: int,
     rng: np.random.Generator,
@@ -137,7 +137,8 @@ def evaluate_gym(
 
     Args:
         make_env: builds the evaluation env (a fresh one, never the training env).
-        act: ``act(run, obs) -> action``, the greedy action of run ``run``.
+        act: ``act(run, obs, info) -> action``, the greedy action of run ``run`` (``info``
+            is the last reset's or step's, e.g. for its ``action_mask``).
         runs: ``R``.
         episodes: episodes per run ``E``.
         rng: seeds every episode's ``reset``.
@@ -155,9 +156,9 @@ def evaluate_gym(
     try:
         for i in range(n):
             run = i // episodes
-            obs, _ = env.reset(seed=int(seeds[i]))
+            obs, info = env.reset(seed=int(seeds[i]))
             for _ in range(max_steps):
-                obs, r, term, trunc, _ = env.step(act(run, obs))
+                obs, r, term, trunc, info = env.step(act(run, obs, info))
                 G[i] += float(r)
                 L[i] += 1
                 if term or trunc:
@@ -212,12 +213,16 @@ def evaluate_agent(
 
         if table is not None:
 
-            def act(run: int, obs: Any) -> int:
+            def act(run: int, obs: Any, info: dict[str, Any]) -> Any:
                 return int(table[run, int(obs)])
+        elif getattr(agent, "mask_dim", None) is not None:
+
+            def act(run: int, obs: Any, info: dict[str, Any]) -> Any:
+                return agent.act(obs, deterministic=True, action_mask=info.get("action_mask"))
         else:
 
-            def act(run: int, obs: Any) -> int:
-                return int(agent.act(obs, deterministic=True))
+            def act(run: int, obs: Any, info: dict[str, Any]) -> Any:
+                return agent.act(obs, deterministic=True)
 
         G, L, cut = evaluate_gym(make_env, act, runs, episodes, rng, cap)
     return EvalResult(int(step), G, L, cut, runs, time.perf_counter() - t0)

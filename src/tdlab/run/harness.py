@@ -49,6 +49,7 @@ from tdlab.errors import ConfigError, MDPError, TdlabError
 from tdlab.run.checkpoint import checkpoint_bytes, load_checkpoint
 from tdlab.run.config import (
     DEFAULT_BANDIT_STEPS,
+    DEFAULT_DEEP_STEPS,
     DEFAULT_EPISODES,
     RunConfig,
     check_keys,
@@ -207,6 +208,15 @@ def train(
     exp.draw = bool(plots)
     try:
         return exp.run(_stop_after_steps)
+    except FloatingPointError as e:  # the deep agents' NaN/inf guard (NonFiniteError)
+        last = exp.dir / "checkpoints" / "last.npz"
+        good = (
+            f"the last good checkpoint is {last} (resume with --resume {exp.dir} after fixing "
+            "the cause, e.g. a lower learning_rate)"
+            if last.is_file()
+            else "no checkpoint had been written yet"
+        )
+        raise TdlabError(f"{str(e).rstrip('.')}; {good}.") from e
     except _Interrupted:
         return {"interrupted": True, "steps": int(exp.agent.steps), "run_dir": str(exp.dir)}
     except KeyboardInterrupt:
@@ -273,6 +283,9 @@ class Experiment:
             if cfg.steps is None:
                 cfg.steps = DEFAULT_BANDIT_STEPS
                 self.notes.append(f"training {cfg.steps} steps (the default; set --steps N)")
+        elif cfg.steps is None and cfg.episodes is None and self.family == "deep":
+            cfg.steps = DEFAULT_DEEP_STEPS
+            self.notes.append(f"training {cfg.steps} steps (the default; set --steps N)")
         elif cfg.steps is None and cfg.episodes is None:
             cfg.episodes = DEFAULT_EPISODES
             self.notes.append(
@@ -293,6 +306,8 @@ class Experiment:
             batched=cfg.batched,
             **cfg.hyperparameters,
         )
+        if cfg.steps is not None and hasattr(self.agent, "set_horizon"):
+            self.agent.set_horizon(cfg.steps)  # schedules that span the run (epsilon, beta, lr)
         self.kind = getattr(self.agent, "kind", None) or (
             "bandit" if self.family == "bandit" else "episodic"
         )
@@ -440,6 +455,9 @@ class Experiment:
 
     def close(self) -> None:
         self.progress.close()
+        closer = getattr(getattr(self, "agent", None), "close", None)
+        if closer is not None:
+            closer()
         for f in (self.metrics, self.evalfile):
             if f is not None:
                 f.close()

@@ -103,6 +103,8 @@ class RichProgress(NullProgress):
         eps = _epsilon(agent)
         if eps is not None:
             parts.append(f"eps {eps:.3g}")
+        for key, value in _stats(agent).items():
+            parts.append(f"{key} {value:.3g}")
         parts.append(f"{self._rate(agent.steps):,.0f} steps/s")
         done = agent.log.count if self.unit == "episodes" else agent.steps
         self._bar.update(self._task, completed=done, stats=" | ".join(parts))
@@ -124,6 +126,14 @@ class RichProgress(NullProgress):
         if self._bar is not None:
             self._bar.stop()
             self._bar = None
+
+
+def _stats(agent: Any) -> dict[str, float]:
+    """A deep agent's own numbers for the bar (epsilon, loss, ...), if it offers them."""
+    try:
+        return dict(getattr(agent, "progress_stats", None) or {})
+    except Exception:  # the bar must never stop a run
+        return {}
 
 
 def _epsilon(agent: Any) -> float | None:
