@@ -11,7 +11,7 @@ LINT_DIRS := $(wildcard src tests benchmarks examples)
 $(STAMP): pyproject.toml constraints.txt
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(PIP) install --quiet --upgrade pip
-	$(PIP) install --quiet -c constraints.txt -e ".[dev]"
+	$(PIP) install --quiet -c constraints.txt -e ".[dev,deep,fqi,export,video]"
 	touch $(STAMP)
 
 venv: $(STAMP)
@@ -34,7 +34,7 @@ lint: $(STAMP)
 	$(BIN)/mypy src
 
 bench: $(STAMP)
-	$(PIP) install --quiet -e ".[bench]"
+	$(PIP) install --quiet -c constraints.txt -e ".[bench]"
 	$(BIN)/python benchmarks/dp.py
 
 clean:

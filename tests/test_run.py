@@ -252,11 +252,12 @@ def test_eval_command_reproduces_the_final_eval(capsys, tmp_path):
     assert code == 0 and "greedy episodes (5 per run × 2 runs)" in out
 
 
-def test_eval_video_is_a_clear_error(capsys, tmp_path):
+def test_eval_video_of_a_tabular_run(capsys, tmp_path):
     train("sarsa", CHAIN, episodes=5, run_dir=tmp_path / "r", plots=False)
-    code, out, err = cli(capsys, "eval", str(tmp_path / "r"), "--video", "x.mp4")
-    assert code == 2 and out == ""
-    assert err.startswith("tdlab: error: --video is not supported for tabular runs yet")
+    video = tmp_path / "chain.gif"
+    code, out, err = cli(capsys, "eval", str(tmp_path / "r"), "--video", str(video), "--json")
+    assert code == 0, err
+    assert video.stat().st_size > 0 and json.loads(out)["frames"] >= 2
 
 
 # ---------------------------------------------------------------------- target return

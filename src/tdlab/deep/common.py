@@ -262,7 +262,7 @@ class ObsPacker:
             t = torch.from_numpy(np.ascontiguousarray(rows))
             if t.dtype == torch.float64:
                 t = t.float()
-            return t if device.type == "cpu" else t.to(device, non_blocking=True)
+            return t if str(device) == "cpu" else t.to(device, non_blocking=True)
 
         def conv(a: np.ndarray) -> Any:
             t = torch.from_numpy(np.ascontiguousarray(a))
