@@ -370,3 +370,146 @@ def test_cartpole_solved_by_the_preset(tmp_path):
         )
         solved.append(s["steps_to_target"] is not None and s["steps_to_target"] <= 50_000)
     assert sum(solved) >= 4, solved
+
+
+@pytest.mark.slow
+def test_double_dqn_overestimates_less_than_dqn():
+    """Sutton & Barto's maximization-bias MDP (Example 6.7) with a Q-network.
+
+    Going left from the start state A leads to B, whose ten actions all pay
+    N(-0.1, 1): the exact Q(A, left) is -0.1 (gamma 1). DQN's target takes the max
+    over B's noisy estimates and overestimates Q(A, left); Double DQN evaluates
+    the online net's argmax with the (1,000 steps older) target net and
+    overestimates much less. Measured over 6 seeds: DQN +0.114, Double DQN +0.011.
+    """
+
+    def bias(double: bool) -> float:
+        out = []
+        for seed in range(6):
+            agent = tdlab.make_agent(
+                "dqn",
+                "tdlab/MaximizationBias-v0",
+                seed=seed,
+                double=double,
+                learning_rate=3e-3,
+                learning_starts=100,
+                batch_size=32,
+                buffer_size=5000,
+                train_freq=1,
+                gradient_steps=1,
+                target_update_interval=1000,
+                exploration_fraction=0.0,
+                exploration_initial_eps=0.5,
+                exploration_final_eps=0.5,
+                gamma=1.0,
+                net_arch=[32],
+            )
+            agent.learn(total_steps=5000)
+            q = agent.q_values(np.array([2]))[0]  # state 2 is A; even actions go left
+            out.append(float(q[0::2].mean()) - (-0.1))
+        return float(np.mean(out))
+
+    dqn_bias, double_bias = bias(False), bias(True)
+    assert dqn_bias > 0.06
+    assert double_bias < dqn_bias - 0.04
+
+
+# ---------------------------------------------------------------------- observation spaces
+class _DictCartPole(gym.ObservationWrapper):
+    """CartPole with a Dict observation: a vector key and a Discrete key."""
+
+    def __init__(self, env):
+        super().__init__(env)
+        self.observation_space = spaces.Dict(
+            {
+                "cart": spaces.Box(-np.inf, np.inf, (2,), np.float32),
+                "pole": spaces.Box(-np.inf, np.inf, (2,), np.float32),
+                "side": spaces.Discrete(2),
+            }
+        )
+
+    def observation(self, obs):
+        return {"cart": obs[:2], "pole": obs[2:], "side": int(obs[0] > 0)}
+
+
+class _Frames(gym.Env):
+    """A tiny image env: a bright square left or right; the action that matches pays 1."""
+
+    observation_space = spaces.Box(0, 255, (1, 36, 36), np.uint8)
+    action_space = spaces.Discrete(2)
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.t = 0
+        return self._draw(), {}
+
+    def _draw(self):
+        self.side = int(self.np_random.integers(2))
+        img = np.zeros((1, 36, 36), np.uint8)
+        img[0, 10:26, (2 if self.side == 0 else 20) : (16 if self.side == 0 else 34)] = 255
+        return img
+
+    def step(self, action):
+        r = float(action == self.side)
+        self.t += 1
+        return self._draw(), r, False, self.t >= 10, {}
+
+
+def test_dict_observations_train_through_per_key_encoders():
+    agent = tdlab.make_agent("dqn", _DictCartPole(gym.make("CartPole-v1")), **FAST)
+    assert agent.runner.packer.width == 5
+    agent.learn(total_steps=300)
+    obs, _ = _DictCartPole(gym.make("CartPole-v1")).reset(seed=0)
+    assert agent.act(obs) in (0, 1)
+    assert agent.q_values({k: np.asarray(v)[None] for k, v in obs.items()}).shape == (1, 2)
+
+
+@pytest.mark.slow
+def test_image_observations_are_stored_as_uint8_and_learned():
+    agent = tdlab.make_agent(
+        "dqn", _Frames(), learning_starts=100, batch_size=32, buffer_size=2000, train_freq=1,
+        target_update_interval=100, learning_rate=1e-3, exploration_fraction=0.3, seed=0,
+    )  # fmt: skip
+    assert agent.buffer.state_dict()["obs"].dtype == np.uint8
+    agent.learn(total_steps=1500)
+    env = _Frames()
+    obs, _ = env.reset(seed=1)
+    hits = 0
+    for _ in range(40):
+        a = agent.act(obs)
+        obs, r, _, trunc, _ = env.step(a)
+        hits += r
+        if trunc:
+            obs, _ = env.reset()
+    assert hits >= 36  # the CNN reads the square's side (chance is 20)
+
+
+def test_async_vector_envs():
+    agent = small(num_envs=2, vectorization="async")
+    try:
+        agent.learn(total_steps=400)
+        assert agent.steps == 400 and agent.episodes[0] > 0
+    finally:
+        agent.close()
+
+
+def test_tensorboard_event_files(tmp_path):
+    pytest.importorskip("tensorboard")
+    tdlab.train(
+        "dqn",
+        "CartPole-v1",
+        steps=600,
+        eval_freq=300,
+        eval_episodes=2,
+        run_dir=tmp_path / "run",
+        overrides=[f"{k}={v}" for k, v in FAST.items()],
+        plots=False,
+        tensorboard=True,
+    )
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    events = EventAccumulator(str(tmp_path / "run" / "tensorboard"))
+    events.Reload()
+    tags = set(events.Tags()["scalars"])
+    assert {"episode/return", "eval/mean", "train/loss", "train/eps"} <= tags
+    assert [e.step for e in events.Scalars("eval/mean")] == [300, 600]

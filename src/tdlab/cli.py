@@ -245,6 +245,11 @@ def _add_run_commands(sub: Any) -> None:
     p_train.add_argument(
         "--no-plots", action="store_true", help="skip plots/ (tdlab plot DIR draws them later)"
     )
+    p_train.add_argument(
+        "--tensorboard",
+        action="store_true",
+        help="also write TensorBoard event files to RUN_DIR/tensorboard (needs tensorboard)",
+    )
     p_train.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     p_train.set_defaults(func=cmd_train)
 
@@ -768,6 +773,7 @@ def cmd_train(args: argparse.Namespace) -> int:
             checkpoint_every=args.checkpoint_every,
             progress=False if args.json else None,
             plots=not args.no_plots,
+            tensorboard=args.tensorboard,
         )
     if args.json:
         _print_json(summary)

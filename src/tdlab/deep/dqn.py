@@ -36,6 +36,7 @@ non-finite values. Exploration steps skip the network when every env explores.
 from __future__ import annotations
 
 import dataclasses
+import logging
 import math
 import time
 from collections.abc import Callable
@@ -223,6 +224,7 @@ class DQN:
             else ReplayBuffer(*buf_args)
         )
         self.nstep = NStepAccumulator(c.n_step, c.gamma, self.runner.n) if c.n_step > 1 else None
+        logging.getLogger("tdlab.run").info(self.buffer.describe())
         self.horizon: int | None = None
         self.vector_steps = 0
         self.updates = 0

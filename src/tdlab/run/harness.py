@@ -134,6 +134,7 @@ def train(
     progress: bool | None = None,
     batched: bool | None = None,
     plots: bool = True,
+    tensorboard: bool = False,
     _stop_after_steps: int | None = None,
 ) -> dict[str, Any]:
     """Train ``algo`` on ``env_id`` into a run directory and return the summary.
@@ -164,6 +165,9 @@ def train(
         batched: force (True) or forbid (False) the vectorized model sampler.
         plots: draw plots/ at the end (False saves ~0.5 s a run, e.g. in sweeps;
             ``tdlab plot DIR`` draws the learning curve later from metrics.csv).
+        tensorboard: also write TensorBoard event files to ``RUN_DIR/tensorboard``
+            (episode returns, evaluations, the agent's loss and epsilon); needs the
+            tensorboard package. metrics.csv is written either way.
 
     Returns:
         The summary (also written to ``summary.json``): algo, env, steps,
@@ -207,6 +211,8 @@ def train(
         exp = Experiment.fresh(cfg, run_dir, progress)
     exp.draw = bool(plots)
     try:
+        if tensorboard:
+            exp.open_tensorboard()
         return exp.run(_stop_after_steps)
     except FloatingPointError as e:  # the deep agents' NaN/inf guard (NonFiniteError)
         last = exp.dir / "checkpoints" / "last.npz"
@@ -341,6 +347,7 @@ class Experiment:
         self._prior_wall = 0.0
         self._warned_truncation = False
         self.draw = True
+        self.tb: Any = None
         show = sys.stderr.isatty() if progress is None else bool(progress)
         self.progress = RichProgress(f"{cfg.algo}") if show else NullProgress()
 
@@ -453,7 +460,31 @@ class Experiment:
             self.dir / "eval.csv", header(EVAL_FIELDS) + eval_rows_text(self.state.evals)
         )
 
+    def open_tensorboard(self) -> None:
+        try:
+            from torch.utils.tensorboard import SummaryWriter
+        except (ModuleNotFoundError, ImportError) as e:
+            from tdlab.errors import MissingDependencyError
+
+            raise MissingDependencyError(
+                "--tensorboard needs torch and the tensorboard package; install them with "
+                "pip install 'tdlab[deep,tensorboard]' (metrics.csv is written without them)."
+            ) from e
+        self.tb = SummaryWriter(log_dir=str(self.dir / "tensorboard"))
+
+    def _tb_rows(self, rows: np.ndarray) -> None:
+        tb = self.tb
+        for r in rows:
+            tb.add_scalar("episode/return", float(r[3]), int(r[2]))
+            tb.add_scalar("episode/length", float(r[4]), int(r[2]))
+        stats = getattr(self.agent, "progress_stats", None) or {}
+        for key, value in stats.items():
+            tb.add_scalar(f"train/{key}", float(value), int(self.agent.steps))
+
     def close(self) -> None:
+        if self.tb is not None:
+            self.tb.close()
+            self.tb = None
         self.progress.close()
         closer = getattr(getattr(self, "agent", None), "close", None)
         if closer is not None:
@@ -551,6 +582,8 @@ class Experiment:
             self._buffer.clear()
             self.metrics.write(episode_rows_text(rows))
             self._written += rows.shape[0]
+            if self.tb is not None:
+                self._tb_rows(rows)
 
     def _between_chunks(self) -> None:
         st, agent = self.state, self.agent
@@ -591,6 +624,9 @@ class Experiment:
         )
         row = ev.row()
         row["train_s"] = float(self.agent.train_seconds)
+        if self.tb is not None:
+            self.tb.add_scalar("eval/mean", row["mean"], row["step"])
+            self.tb.add_scalar("eval/std", row["std"], row["step"])
         self.state.evals.append(row)
         self.state.eval_s += ev.seconds
         assert self.evalfile is not None
