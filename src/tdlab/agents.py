@@ -142,6 +142,13 @@ register(
     "build",
     "deep Q-network with double, dueling, prioritized and n-step switches (Mnih et al. 2015)",
 )
+register(
+    "fqi",
+    "deep",
+    "tdlab.fqi",
+    "build",
+    "fitted Q-iteration on a scikit-learn regressor (Ernst, Geurts & Wehenkel 2005)",
+)
 
 
 def algorithm_info(name: str) -> AlgoInfo:
