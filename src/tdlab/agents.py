@@ -13,23 +13,65 @@ from typing import Any
 
 from tdlab.errors import ConfigError, UnknownNameError, suggest
 
+#: Gymnasium space types by name, as the support matrix lists them.
+SPACES = ("Discrete", "Box", "MultiDiscrete", "MultiBinary", "Dict", "Tuple")
+
 
 @dataclass(frozen=True)
 class AlgoInfo:
-    """Where an algorithm lives and what it is."""
+    """Where an algorithm lives, what it is, and which spaces it takes.
+
+    ``observations`` and ``actions`` are the names of the Gymnasium space types
+    the algorithm accepts (for Dict and Tuple observations: of those leaves it
+    accepts). They are checked by :func:`make_agent` for deep agents and printed
+    by ``tdlab algos`` as the support matrix.
+    """
 
     name: str
     family: str  # "prediction", "control", "bandit", "dp", "deep"
     module: str
     builder: str
     summary: str
+    observations: tuple[str, ...] = ("Discrete",)
+    actions: tuple[str, ...] = ("Discrete",)
 
 
 ALGORITHMS: dict[str, AlgoInfo] = {}
 
 
-def register(name: str, family: str, module: str, builder: str, summary: str) -> None:
-    ALGORITHMS[name] = AlgoInfo(name, family, module, builder, summary)
+def register(
+    name: str,
+    family: str,
+    module: str,
+    builder: str,
+    summary: str,
+    observations: tuple[str, ...] = ("Discrete",),
+    actions: tuple[str, ...] = ("Discrete",),
+) -> None:
+    ALGORITHMS[name] = AlgoInfo(name, family, module, builder, summary, observations, actions)
+
+
+def check_spaces(info: AlgoInfo, env: Any) -> None:
+    """Raise one sentence if ``env``'s spaces are not among the algorithm's declared ones."""
+    from tdlab.deep.common import env_id, single_action_space, single_observation_space
+
+    for what, space, allowed in (
+        ("observation", single_observation_space(env), info.observations),
+        ("action", single_action_space(env), info.actions),
+    ):
+        kind = type(space).__name__
+        if kind in allowed:
+            continue
+        others = [a.name for a in ALGORITHMS.values() if kind in getattr(a, what + "s")]
+        hint = (
+            f" Algorithms for {kind} {what}s: {', '.join(others)}."
+            if others
+            else f" No tdlab algorithm takes {kind} {what}s yet."
+        )
+        raise ConfigError(
+            f"{info.name} takes {' or '.join(allowed)} {what} spaces; {env_id(env)} has "
+            f"{space}.{hint}"
+        )
 
 
 # Tabular control (tdlab.tabular) --------------------------------------------------
@@ -141,6 +183,7 @@ register(
     "tdlab.deep.dqn",
     "build",
     "deep Q-network with double, dueling, prioritized and n-step switches (Mnih et al. 2015)",
+    observations=("Box", "Discrete", "MultiDiscrete", "MultiBinary", "Dict", "Tuple"),
 )
 register(
     "fqi",
@@ -148,7 +191,30 @@ register(
     "tdlab.fqi",
     "build",
     "fitted Q-iteration on a scikit-learn regressor (Ernst, Geurts & Wehenkel 2005)",
+    observations=("Box", "Discrete"),
 )
+
+
+def support_matrix_markdown() -> str:
+    """The support matrix as a Markdown table (the README holds this very text; a test checks).
+
+    A cell says whether the algorithm takes that space type for observations
+    ("obs") and for actions ("act").
+    """
+    head = "| algorithm | family | " + " | ".join(SPACES) + " |"
+    rule = "|---|---|" + "---|" * len(SPACES)
+    lines = [head, rule]
+    for info in ALGORITHMS.values():
+        cells = []
+        for space in SPACES:
+            parts = [
+                m
+                for m, ok in (("obs", space in info.observations), ("act", space in info.actions))
+                if ok
+            ]
+            cells.append(", ".join(parts) or "-")
+        lines.append(f"| {info.name} | {info.family} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
 
 
 def algorithm_info(name: str) -> AlgoInfo:
@@ -211,5 +277,7 @@ def make_agent(
 
         env = gym.make(env)
     config = make_config(algo, **hyperparameters)
+    if info.family == "deep":
+        check_spaces(info, env)
     mod = importlib.import_module(info.module)
     return getattr(mod, info.builder)(algo, env, config, runs=runs, seed=seed, batched=batched)

@@ -681,6 +681,8 @@ def cmd_algos(args: argparse.Namespace) -> int:
                 "summary": info.summary,
                 "module": info.module,
                 "available": available,
+                "observations": list(info.observations),
+                "actions": list(info.actions),
             }
         )
     if args.json:
@@ -703,6 +705,27 @@ def cmd_algos(args: argparse.Namespace) -> int:
 
     console = Console(file=sys.stdout, highlight=False)
     display.print_wide(console, table)
+    from tdlab.agents import SPACES
+
+    matrix = Table(
+        title="what each algorithm takes (observation spaces | action spaces)",
+        header_style="bold",
+        title_justify="left",
+        box=box.SIMPLE_HEAD,
+    )
+    matrix.add_column("name", no_wrap=True)
+    for space in SPACES:
+        matrix.add_column(space, justify="center")
+    for row in rows:
+        cells = [
+            " | ".join(
+                (mark if space in row[key] else "-")
+                for key, mark in (("observations", "obs"), ("actions", "act"))
+            )
+            for space in SPACES
+        ]
+        matrix.add_row(row["name"], *cells, style="" if row["available"] else "dim")
+    display.print_wide(console, matrix)
     console.print("Train one: tdlab train ALGO ENV_ID  (tdlab train --help for options)")
     return 0
 
