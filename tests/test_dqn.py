@@ -55,7 +55,8 @@ def test_box_actions_suggest_sac_or_ppo():
     with pytest.raises(ConfigError) as e:
         tdlab.make_agent("dqn", "Pendulum-v1")
     msg = str(e.value)
-    assert "Discrete action space" in msg and "Pendulum-v1" in msg and "sac or ppo" in msg
+    assert "dqn takes Discrete action spaces; Pendulum-v1 has Box(" in msg
+    assert "Algorithms for Box actions: " in msg and "sac" in msg and "ppo" in msg
 
 
 class _TextObs(gym.Env):
@@ -250,7 +251,9 @@ def test_train_writes_a_run_directory(tmp_path):
     assert s["steps"] == 1500 and s["evaluations"] == 3 and s["final_eval"]["episodes"] == 3
     rows = list(csv.DictReader(open(tmp_path / "run" / "metrics.csv")))
     assert len(rows) == s["episodes"]
-    ev = tdlab.run.harness.evaluate_run(tmp_path / "run", episodes=3)
+    from tdlab.run.harness import evaluate_run
+
+    ev = evaluate_run(tmp_path / "run", episodes=3)
     assert ev["mean"] == pytest.approx(s["final_eval"]["mean"])
 
 
@@ -354,7 +357,9 @@ def _ckpt_step(path):
 
 # ---------------------------------------------------------------------- learning
 def _preset(name, **extra):
-    return tdlab.run.config.read_config_file(ROOT / "examples" / name) | extra
+    from tdlab.run.config import read_config_file
+
+    return read_config_file(ROOT / "examples" / name) | extra
 
 
 @pytest.mark.slow
@@ -513,3 +518,45 @@ def test_tensorboard_event_files(tmp_path):
     tags = set(events.Tags()["scalars"])
     assert {"episode/return", "eval/mean", "train/loss", "train/eps"} <= tags
     assert [e.step for e in events.Scalars("eval/mean")] == [300, 600]
+
+
+@pytest.mark.slow
+def test_acrobot_reaches_minus_100_with_the_zoo_settings(tmp_path):
+    """RL-Zoo budget 100,000 steps; seed 0 measured -89.9 at step 15,000 (20 greedy episodes)."""
+    s = tdlab.train(config=_preset("dqn_acrobot.toml"), run_dir=tmp_path / "run", plots=False)
+    assert s["steps_to_target"] is not None and s["best_eval"]["mean"] >= -100
+
+
+@pytest.mark.parametrize(
+    "name", ["dqn_chapter.toml", "dqn_cartpole.toml", "dqn_acrobot.toml", "dqn_mountaincar.toml"]
+)
+def test_presets_load_and_run(tmp_path, name):
+    cfg = _preset(name)
+    cfg.pop("target_return", None)
+    s = tdlab.train(
+        config={**cfg, "steps": 300, "eval_freq": None},
+        run_dir=tmp_path / "run",
+        plots=False,
+    )
+    assert s["steps"] == 300
+    assert s["hyperparameters"] == {**make_defaults(), **cfg["hyperparameters"]}
+
+
+def make_defaults():
+    import dataclasses
+
+    from tdlab.deep.dqn import DQNConfig
+
+    return {k: v for k, v in dataclasses.asdict(DQNConfig()).items() if v is not None}
+
+
+def test_device_cuda_without_a_gpu_is_one_sentence():
+    if torch.cuda.is_available():
+        agent = small(device="cuda")
+        agent.learn(total_steps=200)
+        assert next(agent.q.parameters()).is_cuda
+        return
+    with pytest.raises(ConfigError, match="has no CUDA device"):
+        small(device="cuda")
+    with pytest.raises(ConfigError, match="device must be"):
+        small(device="tpu")
