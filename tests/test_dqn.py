@@ -55,8 +55,9 @@ def test_box_actions_suggest_sac_or_ppo():
     with pytest.raises(ConfigError) as e:
         tdlab.make_agent("dqn", "Pendulum-v1")
     msg = str(e.value)
-    assert "dqn takes Discrete action spaces; Pendulum-v1 has Box(" in msg
-    assert "Algorithms for Box actions: " in msg and "sac" in msg and "ppo" in msg
+    assert "dqn takes Discrete action spaces, but Pendulum-v1 has Box(" in msg
+    assert "; for Box actions use " in msg and "sac" in msg and "ppo" in msg
+    assert msg.count(". ") == 0
 
 
 class _TextObs(gym.Env):

@@ -62,15 +62,17 @@ def check_spaces(info: AlgoInfo, env: Any) -> None:
         kind = type(space).__name__
         if kind in allowed:
             continue
-        others = [a.name for a in ALGORITHMS.values() if kind in getattr(a, what + "s")]
+        fits = [a for a in ALGORITHMS.values() if kind in getattr(a, what + "s")]
+        # Name the algorithms of the same family first (a deep agent's alternatives are deep).
+        others = [a.name for a in fits if a.family == info.family] or [a.name for a in fits]
         hint = (
-            f" Algorithms for {kind} {what}s: {', '.join(others)}."
+            f"; for {kind} {what}s use {' or '.join(others)}"
             if others
-            else f" No tdlab algorithm takes {kind} {what}s yet."
+            else f"; no tdlab algorithm takes {kind} {what}s yet"
         )
         raise ConfigError(
-            f"{info.name} takes {' or '.join(allowed)} {what} spaces; {env_id(env)} has "
-            f"{space}.{hint}"
+            f"{info.name} takes {' or '.join(allowed)} {what} spaces, but {env_id(env)} has "
+            f"{space}{hint}."
         )
 
 
@@ -192,6 +194,18 @@ register(
     "build",
     "fitted Q-iteration on a scikit-learn regressor (Ernst, Geurts & Wehenkel 2005)",
     observations=("Box", "Discrete"),
+)
+
+
+# Policy gradients and actor-critic (tdlab.deep; the deep extra)
+register(
+    "sac",
+    "deep",
+    "tdlab.deep.sac",
+    "build",
+    "soft actor-critic with twin critics and automatic entropy tuning (Haarnoja et al. 2018)",
+    observations=("Box", "Discrete", "MultiDiscrete", "MultiBinary", "Dict", "Tuple"),
+    actions=("Box",),
 )
 
 

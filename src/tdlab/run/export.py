@@ -305,7 +305,10 @@ def _output_meaning(agent: Any, discrete: int | None) -> tuple[str, str]:
         if getattr(agent, "mask_dim", None) is not None:
             text += " (set illegal actions to -inf first: the env reports action masks)"
         return name, text
-    return "output", "the policy network's output (for continuous actions: the action, unscaled)"
+    doc = getattr(agent, "policy_output", None)
+    if isinstance(doc, str):
+        return "action", doc
+    return "output", "the output of the agent's policy_module() (see the algorithm's docs)"
 
 
 def _parity(

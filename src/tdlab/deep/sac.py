@@ -1,0 +1,755 @@
+"""Soft actor-critic for continuous (Box) actions.
+
+Paper: Haarnoja, Zhou, Abbeel & Levine (2018), "Soft Actor-Critic: Off-Policy
+Maximum Entropy Deep Reinforcement Learning with a Stochastic Actor", and
+Haarnoja et al. (2018), "Soft Actor-Critic Algorithms and Applications" (the
+automatic temperature). Hyperparameter names and defaults follow
+Stable-Baselines3's SAC, so RL-Zoo configs carry over.
+
+The pieces and the details that change results:
+
+* **Twin critics, clipped double Q** (Fujimoto et al. 2018): two Q-networks on
+  ``[features(s), a]``; the target takes the smaller of the two *target* critics'
+  values. Both critics live in one :class:`TwinQ` module whose weights are stacked
+  ``(2, in, out)``, so one ``baddbmm`` per layer evaluates both (the same
+  functions as two separate MLPs, half the kernel launches).
+* **Polyak targets**: after every ``target_update_interval``-th gradient step the
+  target critics move ``tau`` of the way to the online ones (one fused ``lerp``).
+* **Tanh-squashed Gaussian actor**: ``u ~ N(mu(s), sigma(s))``, ``a = tanh(u)`` in
+  ``[-1, 1]``, rescaled to the env's bounds as ``low + (a + 1) (high - low) / 2``.
+  ``log sigma`` is clamped to ``[-20, 2]`` (as SB3). The log-density of ``a`` is
+  ``log N(u) - sum_i log(1 - tanh(u_i)^2)``, with the correction written as
+  ``2 (log 2 - u - softplus(-2u))``, exact and stable for large ``|u|`` (SB3
+  uses ``log(1 - a^2 + 1e-6)``, which caps the correction near saturation). :func:`squashed_log_prob` is that formula, with the rescale's
+  constant ``log((high - low) / 2)`` when asked.
+* **The squashed action space is the one learned in**: replay stores ``a`` in
+  ``[-1, 1]``, the critics take it, and entropies (hence the default target entropy
+  ``-dim(A)``) are measured there, as in SB3 and the authors' code; the env sees the
+  rescaled action only.
+* **Automatic temperature**: ``alpha = exp(log_alpha)`` minimizes
+  ``-log_alpha * (log pi(a|s) + target_entropy)`` (alpha grows while the policy's
+  entropy is below the target). Every loss of an update uses the alpha from before
+  that update (SB3's order), so the temperature loss shares one backward pass and
+  one Adam with the actor (Adam is elementwise: the same steps as a separate Adam).
+* **Update order, as SB3**: critic step (targets from the current actor and target
+  critics, with ``- alpha log pi(a'|s')``), then the actor step against the
+  *updated* critics (``alpha log pi - min_i Q_i``), then the Polyak step. The actor's
+  backward pass stops at the actor's parameters (no critic weight gradients).
+* **Time limits**: truncated transitions bootstrap from the final observation
+  (:meth:`~tdlab.deep.common.VecRunner.step`'s ``real_next_obs``); terminated ones do
+  not. Pendulum-v1 only ever truncates, so every one of its transitions bootstraps.
+* **Warm-up**: the first ``learning_starts`` env steps act uniformly at random in
+  the action box (SB3 samples the action space); gradient steps start once that
+  many transitions are stored, ``gradient_steps`` every ``train_freq`` vector steps.
+
+Speed: one torch thread, fused Adam, both critics in one batched module, the
+actor's backward pass pruned to the actor, one fused Polyak ``lerp``, a burst's
+replay samples gathered in one indexing operation and its Gaussian noise drawn in
+one call; losses are accumulated on the device and checked for NaN/inf every
+:data:`CHECK_EVERY` updates and at the end of every :meth:`SAC.learn` call, so a
+checkpoint never holds unchecked weights. Measured on a 2-core Xeon (one thread,
+CPU time): an update takes about 7.5 ms with SB3's 256-256 networks, where the
+matrix products alone are about 3.5 ms, and about 2.5 ms with 64-64 ones; updates are
+about 90% of training time, env steps and actions about 4% each
+(``benchmarks/sac_pendulum.py``). The stacked critics are as fast as two ``nn.Linear``
+stacks at 256-256 and a few percent faster at 64-64 (fewer operations, same FLOPs).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+
+from tdlab.deep import common
+from tdlab.deep.common import (
+    NonFiniteError,
+    VecRunner,
+    check_choice,
+    check_fraction,
+    check_hidden,
+    check_positive,
+)
+from tdlab.errors import ConfigError, MissingDependencyError
+
+try:
+    import torch
+    import torch.nn.functional as F
+    from torch import nn
+except ModuleNotFoundError as e:  # the deep extra is optional; say how to get it
+    raise MissingDependencyError(
+        "tdlab.deep.sac needs PyTorch; install the deep extra: pip install 'tdlab[deep]'."
+    ) from e
+
+#: Bounds of the actor's ``log sigma`` (those of SB3 and the authors' code).
+LOG_STD_MIN, LOG_STD_MAX = -20.0, 2.0
+#: Updates between two checks of the accumulated losses for NaN/inf.
+CHECK_EVERY = 100
+_LOG2 = math.log(2.0)
+_HALF_LOG_2PI = 0.5 * math.log(2.0 * math.pi)
+
+
+@dataclasses.dataclass
+class SACConfig:
+    """Hyperparameters of :class:`SAC` (Stable-Baselines3 names and defaults).
+
+    Attributes:
+        learning_rate: Adam step size of the actor, the critics and the temperature, > 0.
+        buffer_size: replay capacity in transitions.
+        learning_starts: env steps of uniformly random actions before the first update.
+        batch_size: transitions per gradient step.
+        tau: Polyak coefficient of the target critics in (0, 1]; 1 is a hard copy.
+        gamma: discount factor in [0, 1].
+        train_freq: vector env steps between bursts of updates.
+        gradient_steps: updates per burst (-1: as many as env steps collected since the last).
+        ent_coef: the temperature alpha: "auto" (learned, starting at 1), "auto_X"
+            (learned, starting at X > 0), or a fixed number > 0.
+        target_update_interval: gradient steps between Polyak updates of the target critics,
+            counted over the whole run (SB3 counts inside each burst of ``gradient_steps``,
+            so with one gradient step per burst it updates after every step whatever this is).
+        target_entropy: the entropy the learned temperature aims at (in the squashed
+            ``[-1, 1]`` action space); None (or "auto") means ``-dim(A)``.
+        net_arch: hidden layer sizes of the actor and of each critic.
+        activation: hidden activation ("relu", "tanh", ...).
+        max_grad_norm: gradient norm clip of the actor and of the critics, > 0
+            (``inf``: no clipping, as SB3's SAC).
+        num_envs: copies of the env stepped together.
+        vectorization: "sync" (one process) or "async" (a process per env).
+        device: "cpu", "cuda", "cuda:N", "mps" or "auto".
+        torch_threads: torch intra-op threads (0: torch's default; 1 is fastest for
+            small networks on a 2-core machine).
+    """
+
+    learning_rate: float = 3e-4
+    buffer_size: int = 1_000_000
+    learning_starts: int = 100
+    batch_size: int = 256
+    tau: float = 0.005
+    gamma: float = 0.99
+    train_freq: int = 1
+    gradient_steps: int = 1
+    ent_coef: str | float = "auto"
+    target_update_interval: int = 1
+    target_entropy: float | None = None
+    net_arch: list[int] = dataclasses.field(default_factory=lambda: [256, 256])
+    activation: str = "relu"
+    max_grad_norm: float = math.inf
+    num_envs: int = 1
+    vectorization: str = "sync"
+    device: str = "cpu"
+    torch_threads: int = 1
+
+    def __post_init__(self) -> None:
+        check_positive("learning_rate", self.learning_rate)
+        check_positive("buffer_size", self.buffer_size, integer=True)
+        check_positive("learning_starts", self.learning_starts, integer=True, allow_zero=True)
+        check_positive("batch_size", self.batch_size, integer=True)
+        check_fraction("tau", self.tau, open_low=True)
+        check_fraction("gamma", self.gamma)
+        check_positive("train_freq", self.train_freq, integer=True)
+        if self.gradient_steps != -1:
+            check_positive("gradient_steps", self.gradient_steps, integer=True)
+        _ent_coef(self.ent_coef)  # raises for a bad value
+        check_positive("target_update_interval", self.target_update_interval, integer=True)
+        if self.target_entropy == "auto":  # SB3's spelling of the default
+            self.target_entropy = None
+        if self.target_entropy is not None:
+            t = self.target_entropy
+            if isinstance(t, bool) or not isinstance(t, (int, float)) or not math.isfinite(t):
+                raise ConfigError(
+                    f"target_entropy must be a finite number (or 'auto' for -dim(A)), got {t!r}."
+                )
+            self.target_entropy = float(t)
+        self.net_arch = check_hidden("net_arch", self.net_arch)
+        common.check_clip("max_grad_norm", self.max_grad_norm)
+        check_positive("num_envs", self.num_envs, integer=True)
+        if self.buffer_size < self.num_envs:
+            raise ConfigError(
+                f"buffer_size = {self.buffer_size} must be at least num_envs = {self.num_envs}."
+            )
+        check_choice("vectorization", self.vectorization, ("sync", "async"))
+        check_positive("torch_threads", self.torch_threads, integer=True, allow_zero=True)
+
+
+def _ent_coef(value: Any) -> tuple[bool, float]:
+    """``(learned, initial alpha)`` of an ``ent_coef`` setting, or a one-sentence ConfigError."""
+    hint = "'auto', 'auto_X' with X > 0 (a learned alpha starting at X) or a number > 0"
+    if isinstance(value, str):
+        if value == "auto":
+            return True, 1.0
+        if value.startswith("auto_"):
+            try:
+                init = float(value[5:])
+            except ValueError:
+                init = math.nan
+            if math.isfinite(init) and init > 0:
+                return True, init
+        raise ConfigError(f"ent_coef must be {hint}, got {value!r}.")
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise ConfigError(f"ent_coef must be {hint}, got {value!r}.")
+    if not (math.isfinite(float(value)) and value > 0):
+        raise ConfigError(f"ent_coef must be {hint}, got {value!r}.")
+    return False, float(value)
+
+
+# ---------------------------------------------------------------------- math
+def squashed_log_prob(
+    u: torch.Tensor, mean: torch.Tensor, log_std: torch.Tensor, scale: Any = None
+) -> torch.Tensor:
+    """Log-density of ``a = loc + scale * tanh(u)`` where ``u ~ N(mean, exp(log_std))``.
+
+    By the change of variables, ``log p(a) = log N(u) - sum_i log |da_i/du_i|`` with
+    ``log(da_i/du_i) = log(scale_i) + log(1 - tanh(u_i)^2)`` and
+    ``log(1 - tanh(x)^2) = 2 (log 2 - x - softplus(-2x))`` (exact; stable for large ``|x|``).
+
+    Args:
+        u: pre-squash samples ``(B, A)``.
+        mean, log_std: the Gaussian's parameters ``(B, A)``.
+        scale: the rescale's half-ranges ``(A,)`` (``(high - low) / 2``); None for the
+            squashed ``[-1, 1]`` action itself (what SAC's entropy terms use).
+
+    Returns:
+        ``(B,)`` log-densities (the ``loc`` shift does not change a density).
+
+    >>> u = torch.zeros(1, 1)
+    >>> round(float(squashed_log_prob(u, u, u)), 4)  # N(0; 0, 1) at tanh'(0) = 1
+    -0.9189
+    """
+    z = (u - mean) * torch.exp(-log_std)
+    log_n = -0.5 * z.square() - log_std - _HALF_LOG_2PI
+    log_det = 2.0 * (_LOG2 - u - F.softplus(-2.0 * u))
+    out = (log_n - log_det).sum(-1)
+    if scale is not None:
+        out = out - torch.log(torch.as_tensor(scale, dtype=u.dtype)).sum()
+    return out
+
+
+# ---------------------------------------------------------------------- networks
+class TwinQ(nn.Module):
+    """``n`` critics ``Q_i(s, a)``, each an MLP on ``[features(s), a]``, evaluated together.
+
+    Layer ``k`` of all critics is one weight ``(n, in_k, out_k)`` and bias ``(n, 1, out_k)``,
+    initialized as ``nn.Linear`` would each critic's layer (uniform in
+    ``+-1/sqrt(in_k)``), so the module computes exactly ``n`` independent MLPs with one
+    batched matmul per layer. Observations pass through a parameter-free flattening
+    encoder (:func:`~tdlab.deep.nets.make_encoder` with no hidden layers; for images the
+    critics share one Nature CNN, as in SB3).
+
+    >>> from gymnasium import spaces
+    >>> q = TwinQ(spaces.Box(-1, 1, (3,)), action_dim=1, hidden=[8, 8])
+    >>> q(torch.zeros(5, 3), torch.zeros(5, 1)).shape
+    torch.Size([2, 5])
+    """
+
+    def __init__(
+        self,
+        observation_space: Any,
+        action_dim: int,
+        hidden: Sequence[int] = (256, 256),
+        activation: str = "relu",
+        n: int = 2,
+    ) -> None:
+        super().__init__()
+        from tdlab.deep.nets import activation as activation_class
+        from tdlab.deep.nets import make_encoder
+
+        self.n = int(n)
+        self.encoder = make_encoder(observation_space, [], activation)
+        dims = [self.encoder.out_dim + int(action_dim), *hidden, 1]
+        self.weights = nn.ParameterList()
+        self.biases = nn.ParameterList()
+        for d_in, d_out in zip(dims[:-1], dims[1:], strict=True):
+            bound = 1.0 / math.sqrt(d_in)
+            self.weights.append(
+                nn.Parameter(torch.empty(self.n, d_in, d_out).uniform_(-bound, bound))
+            )
+            self.biases.append(nn.Parameter(torch.empty(self.n, 1, d_out).uniform_(-bound, bound)))
+        self.act = activation_class(activation)()
+
+    def forward(self, obs: Any, action: torch.Tensor) -> torch.Tensor:
+        """``(n, B)`` values of a batch of observations and ``(B, A)`` squashed actions."""
+        x = torch.cat([self.encoder(obs), action], 1)
+        h = x.unsqueeze(0).expand(self.n, -1, -1)
+        last = len(self.weights) - 1
+        for k, (w, b) in enumerate(zip(self.weights, self.biases, strict=True)):
+            h = torch.baddbmm(b, h, w)
+            if k < last:
+                h = self.act(h)
+        return h.squeeze(-1)
+
+
+class SquashedGaussianActor(nn.Module):
+    """``s -> (mu, log sigma)`` of the pre-squash Gaussian: encoder MLP, then one Linear ``2A``.
+
+    One head of width ``2A`` is SB3's two heads (``mu`` and ``log_std``) side by side:
+    the same functions and initialization, one matmul.
+    """
+
+    def __init__(
+        self, observation_space: Any, action_dim: int, hidden: Sequence[int], activation: str
+    ) -> None:
+        super().__init__()
+        from tdlab.deep.nets import make_encoder
+
+        self.action_dim = int(action_dim)
+        self.encoder = make_encoder(observation_space, hidden, activation)
+        self.head = nn.Linear(self.encoder.out_dim, 2 * self.action_dim)
+
+    def forward(self, obs: Any) -> tuple[torch.Tensor, torch.Tensor]:
+        """``(mean, log_std)``, each ``(B, A)``; ``log_std`` clamped to ``[-20, 2]``."""
+        mean, log_std = self.head(self.encoder(obs)).chunk(2, dim=-1)
+        return mean, log_std.clamp(LOG_STD_MIN, LOG_STD_MAX)
+
+    def sample(self, obs: Any, noise: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """Reparameterized ``(a, log pi(a|s))``: ``a = tanh(mu + sigma * noise)`` in ``[-1, 1]``.
+
+        ``noise`` is standard normal ``(B, A)``; the log-density is
+        :func:`squashed_log_prob` of the squashed action, computed from ``noise`` directly.
+        """
+        mean, log_std = self(obs)
+        u = mean + torch.exp(log_std) * noise
+        log_n = -0.5 * noise.square() - log_std - _HALF_LOG_2PI
+        log_det = 2.0 * (_LOG2 - u - F.softplus(-2.0 * u))
+        return torch.tanh(u), (log_n - log_det).sum(-1)
+
+
+class DeterministicPolicy(nn.Module):
+    """Observations to the actor's deterministic action in the env's units: ``loc + scale tanh(mu)``.
+
+    Output ``(B, *action_shape)``; what :meth:`SAC.act` computes with
+    ``deterministic=True`` and what :meth:`SAC.policy_module` hands to export.
+    """
+
+    loc: torch.Tensor
+    scale: torch.Tensor
+
+    def __init__(self, actor: nn.Module, low: np.ndarray, high: np.ndarray, shape: Sequence[int]):
+        super().__init__()
+        self.actor = actor
+        lo = np.asarray(low, dtype=np.float64).ravel()
+        hi = np.asarray(high, dtype=np.float64).ravel()
+        self.register_buffer("loc", torch.as_tensor((hi + lo) / 2, dtype=torch.float32))
+        self.register_buffer("scale", torch.as_tensor((hi - lo) / 2, dtype=torch.float32))
+        self.shape = tuple(int(d) for d in shape)
+
+    def forward(self, obs: Any) -> torch.Tensor:
+        mean, _ = self.actor(obs)
+        return (self.loc + self.scale * torch.tanh(mean)).reshape(-1, *self.shape)
+
+
+# ---------------------------------------------------------------------- the learner
+class SAC:
+    """A soft actor-critic learner for one Gymnasium env (copied ``num_envs`` times).
+
+    Args:
+        env: a Gymnasium env with a bounded Box action space (or a same-step-autoreset VectorEnv).
+        config: the hyperparameters.
+        seed: seeds the network initialisation, action noise, replay sampling and env resets.
+
+    >>> import tdlab
+    >>> agent = tdlab.make_agent("sac", "Pendulum-v1", learning_starts=50, batch_size=32,
+    ...                          net_arch=[16], seed=0)
+    >>> _ = agent.learn(total_steps=100)
+    >>> a = agent.act(agent.env.reset(seed=0)[0])
+    >>> agent.steps, a.shape, a.dtype, bool(-2 <= a[0] <= 2)
+    (100, (1,), dtype('float32'), True)
+    """
+
+    kind = "episodic"
+    #: What the exported policy_module() outputs (tdlab export says so).
+    policy_output = "the deterministic action, tanh of the mean rescaled to the action space bounds"
+    runs = 1
+
+    def __init__(self, env: Any, config: SACConfig, seed: int = 0, name: str = "sac") -> None:
+        from tdlab.deep.replay import ReplayBuffer
+
+        common.set_torch_threads(config.torch_threads or None)
+        self.name = name
+        self.env = env
+        self.config = c = config
+        self.seed = int(seed)
+        self.gamma = float(c.gamma)
+        space = box_action_space(env, name)
+        self.action_space = space
+        self.action_shape = tuple(int(d) for d in space.shape)
+        self.action_dim = A = int(np.prod(self.action_shape))
+        self.action_dtype = np.dtype(space.dtype)
+        low = np.asarray(space.low, dtype=np.float64).ravel()
+        high = np.asarray(space.high, dtype=np.float64).ravel()
+        self._low, self._high = low, high
+        self._loc, self._scale = (high + low) / 2, (high - low) / 2
+        self.device = common.resolve_device(c.device)
+        self.runner = VecRunner(env, c.num_envs, self.seed, c.vectorization)
+        self.obs_space = self.runner.venv.single_observation_space
+        packer = self.runner.packer
+        with torch.random.fork_rng(devices=[]):
+            torch.manual_seed(int(np.random.SeedSequence([self.seed, 0x5AC0]).generate_state(1)[0]))
+            self.actor = SquashedGaussianActor(self.obs_space, A, c.net_arch, c.activation)
+            self.q = TwinQ(self.obs_space, A, c.net_arch, c.activation)
+            self.q_target = TwinQ(self.obs_space, A, c.net_arch, c.activation)
+        self.actor.to(self.device)
+        self.q.to(self.device)
+        self.q_target.to(self.device)
+        self.q_target.load_state_dict(self.q.state_dict())
+        self.q_target.requires_grad_(False)
+        self.policy = DeterministicPolicy(self.actor, low, high, self.action_shape).to(self.device)
+        self.learn_alpha, alpha0 = _ent_coef(c.ent_coef)
+        self.target_entropy = -float(A) if c.target_entropy is None else float(c.target_entropy)
+        self.log_alpha = torch.tensor(math.log(alpha0), device=self.device)
+        self._q_params: list[torch.Tensor] = list(self.q.parameters())
+        self._actor_params: list[torch.Tensor] = list(self.actor.parameters())
+        self._pi_params = list(self._actor_params)  # the actor's Adam also steps log_alpha
+        if self.learn_alpha:
+            self.log_alpha.requires_grad_(True)
+            self._pi_params.append(self.log_alpha)
+        self.q_optimizer = common.adam(self._q_params, c.learning_rate, self.device)
+        self.pi_optimizer = common.adam(self._pi_params, c.learning_rate, self.device)
+        self._q_target_params: list[torch.Tensor] = list(self.q_target.parameters())
+        self.rng = np.random.default_rng(np.random.SeedSequence([self.seed, 0x5AC1]))
+        self.gen = torch.Generator(device=self.device)
+        self.gen.manual_seed(int(np.random.SeedSequence([self.seed, 0x5AC2]).generate_state(1)[0]))
+        self.buffer = ReplayBuffer(
+            c.buffer_size, packer.shape, packer.dtype, (A,), np.float32, self.runner.n
+        )
+        self.horizon: int | None = None
+        self.vector_steps = 0
+        self.updates = 0
+        self.train_seconds = 0.0
+        self.last_losses: dict[str, float] = {}
+        self._since_train = 0
+        self._acc = torch.zeros(3, device=self.device)  # running sums: critic, actor, grad norms
+        self._acc_from = 0  # the first update in the running sums
+
+    # -- the harness's view ---------------------------------------------------------
+    @property
+    def steps(self) -> int:
+        return self.runner.steps
+
+    @property
+    def episodes(self) -> np.ndarray:
+        return self.runner.episodes
+
+    @property
+    def log(self) -> Any:
+        return self.runner.log
+
+    def set_horizon(self, total_steps: int) -> None:
+        """The run's planned length (SAC has no schedule that spans it; kept for the record)."""
+        self.horizon = int(total_steps)
+
+    @property
+    def alpha(self) -> float:
+        """The current temperature ``exp(log_alpha)``."""
+        return float(self.log_alpha.detach().exp())
+
+    @property
+    def progress_stats(self) -> dict[str, float]:
+        return {"alpha": self.alpha, **self.last_losses}
+
+    # -- acting -------------------------------------------------------------------
+    def to_env_action(self, squashed: np.ndarray) -> np.ndarray:
+        """Squashed actions ``(B, A)`` in ``[-1, 1]`` as env actions ``(B, *shape)`` in its dtype."""
+        a = self._loc + self._scale * np.asarray(squashed, dtype=np.float64)
+        a = np.clip(a, self._low, self._high)  # rounding must never leave the box
+        return a.reshape(-1, *self.action_shape).astype(self.action_dtype, copy=False)
+
+    def act(self, obs: Any, deterministic: bool = True) -> np.ndarray:
+        """The action for one observation: ``tanh(mu)`` rescaled, or a sample from the policy."""
+        batch = _add_batch_axis(obs)
+        x = self.runner.packer.to_tensor(self.runner.packer.pack(batch), self.device)
+        with torch.inference_mode():
+            if deterministic:
+                mean, _ = self.actor(x)
+                squashed = torch.tanh(mean)
+            else:
+                squashed = self._sample_squashed(x)
+        return self.to_env_action(squashed.cpu().numpy())[0]
+
+    def _sample_squashed(self, x: Any) -> torch.Tensor:
+        mean, log_std = self.actor(x)
+        noise = torch.randn(mean.shape, generator=self.gen, device=self.device)
+        return torch.tanh(mean + torch.exp(log_std) * noise)
+
+    def policy_module(self) -> nn.Module:
+        """The network mapping a batch of observations to deterministic env actions (export)."""
+        return self.policy
+
+    def q_values(self, obs: Any, action: Any) -> np.ndarray:
+        """``(2, B)`` critic values of observations and env actions (leading batch axis)."""
+        packer = self.runner.packer
+        a = np.asarray(action, dtype=np.float64).reshape(-1, self.action_dim)
+        span = np.where(self._scale > 0, self._scale, 1.0)  # a zero-width dimension is always 0
+        squashed = torch.as_tensor((a - self._loc) / span, dtype=torch.float32)
+        with torch.inference_mode():
+            q = self.q(packer.to_tensor(packer.pack(obs), self.device), squashed.to(self.device))
+        return q.cpu().numpy()
+
+    # -- learning -----------------------------------------------------------------
+    def learn(
+        self,
+        total_steps: int | None = None,
+        episodes: int | None = None,
+        callback: Callable[[Any, np.ndarray], bool | None] | None = None,
+    ) -> SAC:
+        """Train to ``total_steps`` env steps or ``episodes`` finished episodes (totals).
+
+        ``callback(agent, rows)`` follows every vector step that finished episodes
+        (rows as in metrics.csv) and the end of the call (empty rows); returning
+        False stops after that step. The next call continues where this one stopped.
+        """
+        if (total_steps is None) == (episodes is None):
+            raise ConfigError("learn needs exactly one of total_steps or episodes.")
+        if total_steps is not None:
+            check_positive("total_steps", total_steps, integer=True)
+            if self.horizon is None:
+                self.set_horizon(total_steps)
+        else:
+            check_positive("episodes", episodes, integer=True)
+        runner = self.runner
+        t_start = time.perf_counter()
+        wall0 = t_start - self.train_seconds
+        if runner.obs is None:
+            runner.reset()
+        try:
+            while True:
+                if total_steps is not None and self.steps >= total_steps:
+                    break
+                if episodes is not None and int(self.episodes[0]) >= episodes:
+                    break
+                rows = self._env_step(wall0)
+                if callback is not None and rows.size and callback(self, rows) is False:
+                    break
+            self._check_losses()
+        finally:
+            self.train_seconds += time.perf_counter() - t_start
+        if callback is not None:
+            callback(self, np.zeros((0, 6)))
+        return self
+
+    def _env_step(self, wall0: float) -> np.ndarray:
+        c, runner = self.config, self.runner
+        obs = runner.obs
+        assert obs is not None
+        if self.steps < c.learning_starts:
+            squashed = self.rng.uniform(-1.0, 1.0, (runner.n, self.action_dim))
+        else:
+            with torch.inference_mode():
+                x = runner.packer.to_tensor(obs, self.device)
+                squashed = self._sample_squashed(x).cpu().numpy()
+            if not np.isfinite(squashed).all():  # name the loss that caused it, if one did
+                self._check_losses()
+                raise NonFiniteError("action", self.steps)
+        _, reward, term, trunc, real_next, _, rows = runner.step(
+            self.to_env_action(squashed), wall0
+        )
+        self.buffer.add(obs, squashed, reward, real_next, term, trunc, c.gamma, check=False)
+        self.vector_steps += 1
+        self._since_train += runner.n
+        if self.vector_steps % c.train_freq == 0 and self.steps >= c.learning_starts:
+            g = c.gradient_steps if c.gradient_steps > 0 else max(1, self._since_train)
+            self._since_train = 0
+            self._train(g)
+        return rows
+
+    def batch_tensors(self, data: dict[str, np.ndarray]) -> dict[str, Any]:
+        """Replayed arrays as tensors; ``live_discount`` is ``discount * (1 - terminated)``.
+
+        A truncated transition keeps its discount (it bootstraps from its stored final
+        observation); a terminated one gets 0.
+        """
+        packer, dev = self.runner.packer, self.device
+        live = np.where(data["terminated"], np.float32(0.0), data["discount"])
+        return {
+            "obs": packer.to_tensor(data["obs"], dev),
+            "next_obs": packer.to_tensor(data["next_obs"], dev),
+            "action": torch.from_numpy(data["action"]).to(dev),
+            "reward": torch.from_numpy(data["reward"]).to(dev),
+            "live_discount": torch.from_numpy(live).to(dev),
+        }
+
+    def _train(self, gradient_steps: int) -> None:
+        """``gradient_steps`` updates on uniformly replayed batches."""
+        B = self.config.batch_size
+        idx = self.rng.integers(0, len(self.buffer), size=gradient_steps * B)
+        t = self.batch_tensors(self.buffer.gather(idx))
+        noise = torch.randn(
+            (gradient_steps, 2, B, self.action_dim), generator=self.gen, device=self.device
+        )
+        for k in range(gradient_steps):
+            tk = t if gradient_steps == 1 else _slice_tree(t, slice(k * B, (k + 1) * B))
+            self._update(tk, noise[k])
+        if self.updates - self._acc_from >= CHECK_EVERY:
+            self._check_losses()
+
+    def targets(self, t: dict[str, Any], noise: torch.Tensor, alpha: torch.Tensor) -> torch.Tensor:
+        """Soft TD targets ``r + live_discount * (min_i Q'_i(s', a') - alpha log pi(a'|s'))``.
+
+        ``a' = tanh(mu(s') + sigma(s') noise)`` from the current actor; ``noise`` is ``(B, A)``.
+        """
+        with torch.no_grad():
+            next_a, next_logp = self.actor.sample(t["next_obs"], noise)
+            next_q = self.q_target(t["next_obs"], next_a).amin(0)
+            return t["reward"] + t["live_discount"] * (next_q - alpha * next_logp)
+
+    def _update(self, t: dict[str, Any], noise: torch.Tensor) -> None:
+        """One gradient step of the critics, the actor and the temperature, then Polyak."""
+        c = self.config
+        clip = math.isfinite(c.max_grad_norm)
+        alpha = self.log_alpha.detach().exp()  # every loss uses the alpha from before the step
+        pi_a, logp = self.actor.sample(t["obs"], noise[0])
+        y = self.targets(t, noise[1], alpha)
+        # critics: 0.5 * (MSE_1 + MSE_2), SB3's loss, is the mean over both critics' errors
+        q_loss = (self.q(t["obs"], t["action"]) - y).square().mean()
+        self.q_optimizer.zero_grad(set_to_none=True)
+        q_loss.backward()
+        norm = self._clip(self._q_params) if clip else q_loss.detach()
+        self.q_optimizer.step()
+        # actor (against the updated critics) and temperature, one backward pass
+        pi_loss = (alpha * logp - self.q(t["obs"], pi_a).amin(0)).mean()
+        loss = pi_loss
+        if self.learn_alpha:
+            loss = loss - (self.log_alpha * (logp.detach() + self.target_entropy)).mean()
+        self.pi_optimizer.zero_grad(set_to_none=True)
+        loss.backward(inputs=self._pi_params)
+        if clip:
+            norm = norm + self._clip(self._actor_params)  # the temperature is not clipped
+        self.pi_optimizer.step()
+        self.updates += 1
+        if self.updates % c.target_update_interval == 0:
+            with torch.no_grad():
+                torch._foreach_lerp_(self._q_target_params, self._q_params, c.tau)
+        # running sums (no host sync here): critic loss, actor loss, gradient norms
+        self._acc += torch.stack([q_loss.detach(), pi_loss.detach(), norm])
+
+    def _clip(self, params: list[Any]) -> torch.Tensor:
+        return torch.nn.utils.clip_grad_norm_(params, self.config.max_grad_norm, foreach=True)
+
+    def _check_losses(self) -> None:
+        """Raise :class:`NonFiniteError` if a loss (or gradient norm) since the last check was NaN/inf."""
+        n = self.updates - self._acc_from
+        if n == 0:
+            return
+        acc = self._acc.cpu().numpy()
+        if not np.isfinite(acc).all():
+            what = "loss" if not np.isfinite(acc[:2]).all() else "gradient"
+            raise NonFiniteError(
+                what, self.steps, f"in updates {self._acc_from + 1} to {self.updates}"
+            )
+        self.last_losses = {"critic_loss": float(acc[0] / n), "actor_loss": float(acc[1] / n)}
+        self._acc.zero_()
+        self._acc_from = self.updates
+
+    # -- state ----------------------------------------------------------------------
+    def modules(self) -> dict[str, Any]:
+        return {"actor": self.actor, "q": self.q, "q_target": self.q_target}
+
+    def state_dict(self) -> dict[str, Any]:
+        """Everything needed to resume: weights (safetensors bytes), optimizers, replay, RNGs."""
+        self._check_losses()
+        return {
+            "algo": self.name,
+            "config": dataclasses.asdict(self.config),
+            "seed": self.seed,
+            "weights": common.module_bytes(self.modules()),
+            "log_alpha": np.float64(self.log_alpha.detach().cpu()),
+            "optimizers": {
+                "q": common.optimizer_state(self.q_optimizer),
+                "pi": common.optimizer_state(self.pi_optimizer),
+            },
+            "replay": self.buffer.state_dict(),
+            "rng": self.rng.bit_generator.state,
+            "torch_rng": common.torch_rng_state(self.gen),
+            "runner": self.runner.state_dict(),
+            "counters": {
+                "horizon": self.horizon,
+                "vector_steps": self.vector_steps,
+                "updates": self.updates,
+                "train_seconds": self.train_seconds,
+                "since_train": self._since_train,
+                "last_losses": dict(self.last_losses),
+            },
+        }
+
+    def load_state_dict(self, d: dict[str, Any]) -> None:
+        """Restore :meth:`state_dict` (episodes in flight restart: see :mod:`tdlab.deep.common`)."""
+        common.check_algo(d, self.name)
+        common.load_module_bytes(d["weights"], self.modules())
+        with torch.no_grad():
+            self.log_alpha.fill_(float(d["log_alpha"]))
+        common.load_optimizer_state(self.q_optimizer, d["optimizers"]["q"])
+        common.load_optimizer_state(self.pi_optimizer, d["optimizers"]["pi"])
+        self.buffer.load_state_dict(d["replay"])
+        self.rng.bit_generator.state = d["rng"]
+        common.set_torch_rng_state(self.gen, d["torch_rng"])
+        self.runner.load_state_dict(d["runner"])
+        k = d["counters"]
+        self.horizon = None if k["horizon"] is None else int(k["horizon"])
+        self.vector_steps = int(k["vector_steps"])
+        self.updates = int(k["updates"])
+        self.train_seconds = float(k["train_seconds"])
+        self._since_train = int(k["since_train"])
+        self.last_losses = {str(n): float(v) for n, v in dict(k["last_losses"]).items()}
+        self._acc.zero_()
+        self._acc_from = self.updates
+
+    def close(self) -> None:
+        self.runner.close()
+
+
+# ---------------------------------------------------------------------- helpers
+def box_action_space(env: Any, algo: str) -> Any:
+    """The env's (single) Box action space with finite bounds, or a one-sentence ConfigError."""
+    from gymnasium import spaces
+
+    space = common.single_action_space(env)
+    name = common.env_id(env)
+    if not isinstance(space, spaces.Box):
+        raise ConfigError(
+            f"{algo} needs a continuous (Box) action space, but {name} has {space}; for "
+            f"discrete actions use dqn or ppo."
+        )
+    if not (np.isfinite(space.low).all() and np.isfinite(space.high).all()):
+        raise ConfigError(
+            f"{algo} squashes its actions into the action space's bounds, but {name} has "
+            f"unbounded actions {space}; wrap the env in gymnasium.wrappers.RescaleAction "
+            f"with finite bounds."
+        )
+    if not np.issubdtype(space.dtype, np.floating):
+        raise ConfigError(f"{algo} needs a floating-point Box action space; {name} has {space}.")
+    return space
+
+
+def _add_batch_axis(obs: Any) -> Any:
+    if isinstance(obs, dict):
+        return {k: _add_batch_axis(v) for k, v in obs.items()}
+    if isinstance(obs, tuple):
+        return tuple(_add_batch_axis(v) for v in obs)
+    return np.asarray(obs)[None]
+
+
+def _slice_tree(t: Any, sl: slice) -> Any:
+    if isinstance(t, dict):
+        return {k: _slice_tree(v, sl) for k, v in t.items()}
+    if isinstance(t, tuple):
+        return tuple(_slice_tree(v, sl) for v in t)
+    return t[sl]
+
+
+# ---------------------------------------------------------------------- registry hooks
+def config_class(name: str) -> type:
+    return SACConfig
+
+
+def build(
+    name: str, env: Any, config: SACConfig, runs: int = 1, seed: int = 0, batched: Any = None
+) -> SAC:
+    if runs != 1:
+        raise ConfigError(
+            f"{name} learns one run at a time; use --runs 1 (run seeds side by side with "
+            "tdlab sweep, or several --seed values)."
+        )
+    return SAC(env, config, seed=seed, name=name)
