@@ -504,6 +504,64 @@ def _stack_final(final: Any, idx: np.ndarray, space: Any) -> Any:
     return np.stack([np.asarray(x) for x in items])
 
 
+def drive(
+    agent: Any,
+    total_steps: int | None,
+    episodes: int | None,
+    callback: Callable[[Any, np.ndarray], bool | None] | None,
+    step: Callable[[float], np.ndarray],
+    on_reset: Callable[[], None] | None = None,
+    finish: Callable[[], None] | None = None,
+) -> Any:
+    """The ``learn`` loop every deep agent shares: step until a total is reached.
+
+    Args:
+        agent: has ``runner`` (a :class:`VecRunner`), ``horizon``, ``set_horizon``
+            and ``train_seconds``.
+        total_steps: train until this many env steps in all (sets the horizon
+            if none was set), or
+        episodes: until this many finished episodes in all.
+        callback: ``callback(agent, rows)`` after every vector step that finished
+            episodes (rows as in metrics.csv) and once at the end with empty rows;
+            returning False stops after that step, and the next call continues.
+        step: ``step(wall0) -> rows``, one vector step of the agent (acting,
+            storing, learning); ``wall0`` is the perf-counter origin of wall_s.
+        on_reset: called after the envs are reset (the first call, or after a resume).
+        finish: called once the loop ends (before the time is booked).
+    """
+    if (total_steps is None) == (episodes is None):
+        raise ConfigError("learn needs exactly one of total_steps or episodes.")
+    if total_steps is not None:
+        check_positive("total_steps", total_steps, integer=True)
+        if agent.horizon is None:
+            agent.set_horizon(total_steps)
+    else:
+        check_positive("episodes", episodes, integer=True)
+    runner = agent.runner
+    t_start = time.perf_counter()
+    wall0 = t_start - agent.train_seconds
+    if runner.obs is None:
+        runner.reset()
+        if on_reset is not None:
+            on_reset()
+    try:
+        while True:
+            if total_steps is not None and runner.steps >= total_steps:
+                break
+            if episodes is not None and int(runner.episodes[0]) >= episodes:
+                break
+            rows = step(wall0)
+            if callback is not None and rows.size and callback(agent, rows) is False:
+                break
+        if finish is not None:
+            finish()
+    finally:
+        agent.train_seconds += time.perf_counter() - t_start
+    if callback is not None:
+        callback(agent, np.zeros((0, 6)))
+    return agent
+
+
 # ---------------------------------------------------------------------- torch state
 def set_torch_threads(n: int | None) -> None:
     """Use ``n`` intra-op threads (None leaves torch's default)."""

@@ -59,7 +59,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import time
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -501,33 +500,9 @@ class SAC:
         (rows as in metrics.csv) and the end of the call (empty rows); returning
         False stops after that step. The next call continues where this one stopped.
         """
-        if (total_steps is None) == (episodes is None):
-            raise ConfigError("learn needs exactly one of total_steps or episodes.")
-        if total_steps is not None:
-            check_positive("total_steps", total_steps, integer=True)
-            if self.horizon is None:
-                self.set_horizon(total_steps)
-        else:
-            check_positive("episodes", episodes, integer=True)
-        runner = self.runner
-        t_start = time.perf_counter()
-        wall0 = t_start - self.train_seconds
-        if runner.obs is None:
-            runner.reset()
-        try:
-            while True:
-                if total_steps is not None and self.steps >= total_steps:
-                    break
-                if episodes is not None and int(self.episodes[0]) >= episodes:
-                    break
-                rows = self._env_step(wall0)
-                if callback is not None and rows.size and callback(self, rows) is False:
-                    break
-            self._check_losses()
-        finally:
-            self.train_seconds += time.perf_counter() - t_start
-        if callback is not None:
-            callback(self, np.zeros((0, 6)))
+        common.drive(
+            self, total_steps, episodes, callback, self._env_step, finish=self._check_losses
+        )
         return self
 
     def _env_step(self, wall0: float) -> np.ndarray:
