@@ -561,3 +561,53 @@ def test_device_cuda_without_a_gpu_is_one_sentence():
         small(device="cuda")
     with pytest.raises(ConfigError, match="device must be"):
         small(device="tpu")
+
+
+def test_one_burst_of_updates_equals_stable_baselines3():
+    """Same weights, replay contents and sampled indices: tdlab's burst equals SB3's DQN.train.
+
+    tdlab computes the burst's targets in one pass and uses fused Adam; SB3 computes
+    them update by update with plain Adam. After 64 updates the weights agree to
+    float32 rounding.
+    """
+    pytest.importorskip("stable_baselines3")
+    from stable_baselines3 import DQN as SB3DQN
+    from stable_baselines3.common.logger import configure
+
+    hp = dict(
+        learning_rate=2.3e-3, batch_size=64, buffer_size=5000, gamma=0.99,
+        target_update_interval=10, train_freq=256, gradient_steps=64,
+    )  # fmt: skip
+    ours = tdlab.make_agent("dqn", "CartPole-v1", seed=0, learning_starts=5000, **hp)
+    ours.learn(total_steps=1500)  # fill the buffer; no update yet
+    theirs = SB3DQN(
+        "MlpPolicy", gym.make("CartPole-v1"), policy_kwargs={"net_arch": [64, 64]},
+        learning_starts=100, seed=0, device="cpu", **hp,
+    )  # fmt: skip
+    theirs.set_logger(configure(None, []))
+
+    def linears(module):
+        return [m for m in module.modules() if isinstance(m, torch.nn.Linear)]
+
+    with torch.no_grad():
+        for src, dst in ((ours.q, theirs.q_net), (ours.q_target, theirs.q_net_target)):
+            for a, b in zip(linears(src), linears(dst), strict=True):
+                b.weight.copy_(a.weight)
+                b.bias.copy_(a.bias)
+    sd, rb = ours.buffer.state_dict(), theirs.replay_buffer
+    n = sd["size"]
+    rb.observations[:n, 0], rb.next_observations[:n, 0] = sd["obs"], sd["next_obs"]
+    rb.actions[:n, 0, 0], rb.rewards[:n, 0] = sd["action"], sd["reward"]
+    rb.dones[:n, 0] = sd["terminated"] | sd["truncated"]
+    rb.timeouts[:n, 0] = sd["truncated"] & ~sd["terminated"]
+    rb.pos = n
+    twin = np.random.default_rng()
+    twin.bit_generator.state = ours.rng.bit_generator.state
+    batches = iter(twin.integers(0, n, size=(64, 64)))  # the indices tdlab will draw
+    rb.sample = lambda batch_size, env=None: rb._get_samples(next(batches), env=env)
+
+    theirs.train(gradient_steps=64, batch_size=64)
+    ours._train(64)
+    for a, b in zip(linears(ours.q), linears(theirs.q_net), strict=True):
+        assert torch.allclose(a.weight, b.weight, atol=1e-6)
+        assert torch.allclose(a.bias, b.bias, atol=1e-6)

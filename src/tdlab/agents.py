@@ -199,6 +199,33 @@ register(
 
 # Policy gradients and actor-critic (tdlab.deep; the deep extra)
 register(
+    "reinforce",
+    "deep",
+    "tdlab.deep.reinforce",
+    "build",
+    "Monte Carlo policy gradient with return normalization and an optional baseline (Williams 1992)",
+    observations=("Box", "Discrete", "MultiDiscrete", "MultiBinary", "Dict", "Tuple"),
+    actions=("Discrete", "MultiDiscrete", "Box"),
+)
+register(
+    "a2c",
+    "deep",
+    "tdlab.deep.a2c",
+    "build",
+    "synchronous advantage actor-critic over vector envs (Mnih et al. 2016)",
+    observations=("Box", "Discrete", "MultiDiscrete", "MultiBinary", "Dict", "Tuple"),
+    actions=("Discrete", "MultiDiscrete", "Box"),
+)
+register(
+    "ppo",
+    "deep",
+    "tdlab.deep.ppo",
+    "build",
+    "proximal policy optimization, clipped surrogate with GAE (Schulman et al. 2017)",
+    observations=("Box", "Discrete", "MultiDiscrete", "MultiBinary", "Dict", "Tuple"),
+    actions=("Discrete", "MultiDiscrete", "Box"),
+)
+register(
     "sac",
     "deep",
     "tdlab.deep.sac",
