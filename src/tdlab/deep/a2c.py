@@ -70,6 +70,11 @@ class A2CConfig:
             (the env's own batched implementation, e.g. CartPole's numpy one).
         device: "cpu", "cuda", "cuda:N", "mps" or "auto".
         torch_threads: torch intra-op threads (0: torch's default).
+        rollout_workers: Ray actors collecting rollouts, each with its own num_envs envs
+            (0: collect in this process). Remote rollouts stop ``learn`` at rollout
+            boundaries; norm_obs / norm_reward are not supported with them.
+        ray_address: the Ray cluster for rollout_workers (None: the running session, or
+            a new local instance).
     """
 
     learning_rate: float = 7e-4
@@ -95,6 +100,10 @@ class A2CConfig:
     vectorization: str = "sync"
     device: str = "cpu"
     torch_threads: int = 1
+    # Distributed rollouts (tdlab.distributed.rollouts): 0 collects locally; K >= 1 runs K
+    # Ray actors of num_envs envs each (n_steps x num_envs x K samples per rollout).
+    rollout_workers: int = 0
+    ray_address: str | None = None
 
     def __post_init__(self) -> None:
         check_shared(self)

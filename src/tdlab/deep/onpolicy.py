@@ -126,6 +126,21 @@ def check_shared(c: Any) -> None:
     check_positive("clip_obs", c.clip_obs)
     check_positive("clip_reward", c.clip_reward)
     check_network(c)
+    check_rollout_workers(c)
+
+
+def check_rollout_workers(c: Any) -> None:
+    """``rollout_workers`` (0: local rollouts; K: K Ray actors) and ``ray_address``."""
+    check_positive("rollout_workers", c.rollout_workers, integer=True, allow_zero=True)
+    if c.ray_address is not None and not isinstance(c.ray_address, str):
+        raise ConfigError(
+            f"ray_address must be a string (HOST:PORT or auto), got {c.ray_address!r}."
+        )
+    if c.rollout_workers and (c.norm_obs or c.norm_reward):
+        raise ConfigError(
+            "rollout_workers > 0 does not support norm_obs or norm_reward yet (the running "
+            "statistics live in the learner); set them to false or use rollout_workers = 0."
+        )
 
 
 #: ``vectorization`` values: one process, a process per env, or the env's own batched code.
@@ -1090,8 +1105,17 @@ class OnPolicyCore:
         self.seed = int(seed)
         self.device = common.resolve_device(c.device)
         self.spec = action_spec(env, name, c.log_std_init)
-        self.runner: Any = make_runner(env, c.num_envs, self.seed, c.vectorization)
-        self.next_step = isinstance(self.runner, NextStepRunner)
+        #: Remote rollouts (tdlab.distributed.rollouts): K Ray actors collect whole rollouts;
+        #: the runner is then a RemoteRollouts, with the counters and log of a VecRunner.
+        self.remote = int(getattr(c, "rollout_workers", 0) or 0) > 0
+        if self.remote:
+            from tdlab.distributed.rollouts import RemoteRollouts
+
+            self.runner: Any = RemoteRollouts(env, c, self.seed, name)
+            self.next_step = self.runner.next_step
+        else:
+            self.runner = make_runner(env, c.num_envs, self.seed, c.vectorization)
+            self.next_step = isinstance(self.runner, NextStepRunner)
         self.n = self.runner.n
         packer = self.runner.packer
         self.obs_norm: ObsNormalizer | None = None
@@ -1168,6 +1192,8 @@ class OnPolicyCore:
         the update when it completes the rollout."""
         timed = self.time_phases
         T = self.storage.T
+        if self.remote:
+            return self._remote_stepper(update)
 
         def step(wall0: float) -> np.ndarray:
             t = self.pos
@@ -1186,6 +1212,27 @@ class OnPolicyCore:
                 self._finish_rollout(update)
                 self.timing["update"] += time.perf_counter() - t0
             return rows
+
+        return step
+
+    def _remote_stepper(
+        self, update: Callable[[Batch], dict[str, Any]]
+    ) -> Callable[[float], np.ndarray]:
+        """With ``rollout_workers > 0`` one "step" is a whole rollout: the actors collect it
+        with the current weights, then the learner computes GAE and updates as locally. So
+        ``learn`` stops at rollout boundaries (it may pass ``total_steps`` by up to one
+        rollout), and the callback sees a rollout's finished episodes at once."""
+
+        def step(wall0: float) -> np.ndarray:
+            t0 = time.perf_counter()
+            rows, next_value = self.runner.collect(
+                self.policy, self.storage, wall0, self.needs_logp
+            )
+            t1 = time.perf_counter()
+            self.timing["env"] += t1 - t0
+            self._finish_rollout(update, next_value)
+            self.timing["update"] += time.perf_counter() - t1
+            return rows  # type: ignore[no-any-return]
 
         return step
 
@@ -1233,22 +1280,18 @@ class OnPolicyCore:
             st.final_obs_np[t, idx] = final if self.obs_norm is None else self.obs_norm(final)
         return rows
 
-    def _finish_rollout(self, update: Callable[[Batch], dict[str, Any]]) -> None:
-        """Evaluate the rollout, bootstrap, compute GAE, flatten the valid samples, update."""
+    def _finish_rollout(
+        self, update: Callable[[Batch], dict[str, Any]], next_value: np.ndarray | None = None
+    ) -> None:
+        """Evaluate the rollout, bootstrap, compute GAE, flatten the valid samples, update.
+
+        A remote rollout arrives evaluated and bootstrapped (``values``, ``logp`` and
+        ``truncated_value`` filled by the actors, :meth:`_bootstrap`) with its
+        ``next_value``; only GAE and the update run here.
+        """
         st, c = self.storage, self.config
-        obs = self.runner.obs
-        if self.obs_norm is not None:
-            obs = self.obs_norm(obs)
-        self._evaluate_rollout()
-        with torch.inference_mode():
-            next_value = self.policy.critic(packer_tensor(obs, self.device)).cpu().numpy()
-            if self.next_step:  # the final observation is the next step's observation
-                st.truncated_value_np[:-1] = st.values_np[1:]
-                st.truncated_value_np[-1] = next_value
-            elif st.truncated_np.any():
-                where = torch.from_numpy(st.truncated_np)
-                final = st.final_obs[where].to(self.device)
-                st.truncated_value[where] = self.policy.critic(final).cpu()
+        if next_value is None:
+            next_value = self._bootstrap()
         adv, ret = gae(
             st.rewards_np,
             st.values_np,
@@ -1265,6 +1308,24 @@ class OnPolicyCore:
         if batch.size == 0:
             return
         self.stats = update(batch)
+
+    def _bootstrap(self) -> np.ndarray:
+        """Fill ``values``, ``logp`` and ``truncated_value``; return ``V(next obs)`` ``(N,)``."""
+        st = self.storage
+        obs = self.runner.obs
+        if self.obs_norm is not None:
+            obs = self.obs_norm(obs)
+        self._evaluate_rollout()
+        with torch.inference_mode():
+            next_value = self.policy.critic(packer_tensor(obs, self.device)).cpu().numpy()
+            if self.next_step:  # the final observation is the next step's observation
+                st.truncated_value_np[:-1] = st.values_np[1:]
+                st.truncated_value_np[-1] = next_value
+            elif st.truncated_np.any():
+                where = torch.from_numpy(st.truncated_np)
+                final = st.final_obs[where].to(self.device)
+                st.truncated_value[where] = self.policy.critic(final).cpu()
+        return next_value  # type: ignore[no-any-return]
 
     def _evaluate_rollout(self, chunk: int = 4096) -> None:
         """``values`` (and ``logp``) of the whole rollout, in passes of ``chunk`` samples."""

@@ -94,6 +94,11 @@ class PPOConfig:
         device: "cpu", "cuda", "cuda:N", "mps" or "auto".
         torch_threads: torch intra-op threads (0: torch's default; 1 is fastest for
             small networks on a 2-core machine).
+        rollout_workers: Ray actors collecting rollouts, each with its own num_envs envs
+            (0: collect in this process). Remote rollouts stop ``learn`` at rollout
+            boundaries; norm_obs / norm_reward are not supported with them.
+        ray_address: the Ray cluster for rollout_workers (None: the running session, or
+            a new local instance).
     """
 
     learning_rate: float = 3e-4
@@ -123,6 +128,10 @@ class PPOConfig:
     vectorization: str = "sync"
     device: str = "cpu"
     torch_threads: int = 1
+    # Distributed rollouts (tdlab.distributed.rollouts): 0 collects locally; K >= 1 runs K
+    # Ray actors of num_envs envs each (n_steps x num_envs x K samples per rollout).
+    rollout_workers: int = 0
+    ray_address: str | None = None
 
     def __post_init__(self) -> None:
         check_shared(self)
