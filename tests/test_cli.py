@@ -299,3 +299,23 @@ def test_demo_smoke(capsys, tmp_path):
     assert "agree" in out and "matches" in out
     png = tmp_path / "value_map_4x3.png"
     assert png.exists() and png.stat().st_size > 1000
+
+
+def test_readme_holds_the_support_matrix_the_registry_declares():
+    """The README's table of spaces per algorithm is generated from the registry; keep them equal."""
+    from pathlib import Path
+
+    from tdlab.agents import support_matrix_markdown
+
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    assert support_matrix_markdown() in readme, (
+        "README.md's support matrix is out of date; paste tdlab.agents.support_matrix_markdown()"
+    )
+
+
+def test_algos_json_lists_spaces(capsys):
+    code = main(["algos", "--json"])
+    rows = {r["name"]: r for r in json.loads(capsys.readouterr().out)["algorithms"]}
+    assert code == 0
+    assert rows["dqn"]["actions"] == ["Discrete"] and "Dict" in rows["dqn"]["observations"]
+    assert rows["q-learning"]["observations"] == ["Discrete"]

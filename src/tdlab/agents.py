@@ -217,6 +217,15 @@ register(
     actions=("Discrete", "MultiDiscrete", "Box"),
 )
 register(
+    "a3c",
+    "deep",
+    "tdlab.deep.a3c",
+    "build",
+    "asynchronous advantage actor-critic, Hogwild workers on a shared model (Mnih et al. 2016)",
+    observations=("Box", "Discrete", "MultiDiscrete", "MultiBinary", "Dict", "Tuple"),
+    actions=("Discrete",),
+)
+register(
     "ppo",
     "deep",
     "tdlab.deep.ppo",
