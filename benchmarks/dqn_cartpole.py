@@ -95,7 +95,7 @@ def tdlab_run(seed: int, hyper: dict, label: str) -> dict:
     }
 
 
-def sb3_run(seed: int) -> dict:
+def sb3_run(seed: int, net_arch: list[int] | None = None) -> dict:
     import gymnasium as gym
     import torch
     from stable_baselines3 import DQN
@@ -134,7 +134,7 @@ def sb3_run(seed: int) -> dict:
     model = DQN(
         "MlpPolicy",
         gym.make(ENV),
-        policy_kwargs={"net_arch": [256, 256]},
+        policy_kwargs={"net_arch": net_arch or [256, 256]},
         seed=seed,
         device="cpu",
         verbose=0,
@@ -161,7 +161,15 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--json", default=None, help="also write the rows to this file")
+    ap.add_argument(
+        "--net-arch",
+        default="256,256",
+        help="hidden sizes of the two zoo rows (SB3 and tdlab), e.g. 64,64 for a cheap "
+        "comparison of the two implementations over many seeds",
+    )
+    ap.add_argument("--no-preset", action="store_true", help="skip the tdlab preset row")
     args = ap.parse_args()
+    arch = [int(x) for x in args.net_arch.split(",")]
     import torch
 
     torch.set_num_threads(1)
@@ -176,12 +184,13 @@ def main() -> None:
     rows = []
     for seed in range(args.seeds):  # interleaved, so machine noise hits every contender alike
         if have_sb3:
-            rows.append(sb3_run(seed))
+            rows.append(sb3_run(seed, arch))
             print(rows[-1], file=sys.stderr)
-        rows.append(tdlab_run(seed, {**ZOO, "net_arch": [256, 256]}, "tdlab zoo"))
+        rows.append(tdlab_run(seed, {**ZOO, "net_arch": arch}, "tdlab zoo"))
         print(rows[-1], file=sys.stderr)
-        rows.append(tdlab_run(seed, preset, "tdlab preset"))
-        print(rows[-1], file=sys.stderr)
+        if not args.no_preset:
+            rows.append(tdlab_run(seed, preset, "tdlab preset"))
+            print(rows[-1], file=sys.stderr)
     print_table(rows)
     if args.json:
         Path(args.json).write_text(json.dumps(rows, indent=2) + "\n")
