@@ -334,7 +334,39 @@ def _copy_env(env: Any) -> Any:
     return copy.deepcopy(env)
 
 
-class VecRunner:
+class EpisodeBooks:
+    """The counters every runner keeps, and their part of a checkpoint.
+
+    ``steps`` (env steps), ``episodes`` (finished, shape ``(1,)``) and ``log``
+    (the :class:`~tdlab.tabular.core.EpisodeLog`). Loading clears ``obs``:
+    episodes in flight are not saved, so the envs are reset on the next learn.
+    """
+
+    steps: int
+    episodes: np.ndarray
+    log: EpisodeLog
+    obs: Any
+
+    def recent_return(self, k: int = 20) -> float | None:
+        a = self.log.array()
+        return None if a.shape[0] == 0 else float(np.mean(a[-k:, 3]))
+
+    def state_dict(self) -> dict[str, Any]:
+        return {
+            "steps": self.steps,
+            "episodes": self.episodes.copy(),
+            "log": self.log.array().copy(),
+        }
+
+    def load_state_dict(self, d: dict[str, Any]) -> None:
+        self.steps = int(d["steps"])
+        self.episodes = np.asarray(d["episodes"], dtype=np.int64).reshape(1).copy()
+        self.log = EpisodeLog()
+        self.log.append(np.asarray(d["log"], dtype=float).reshape(-1, 6))
+        self.obs = None
+
+
+class VecRunner(EpisodeBooks):
     """Steps a vector env for a learner and keeps the episode books.
 
     Attributes:
@@ -464,24 +496,6 @@ class VecRunner:
     def _guard_obs_rows(self, rows: np.ndarray) -> None:
         if self._check_obs and not np.isfinite(rows).all():
             raise NonFiniteError("observation (final)", self.steps)
-
-    def recent_return(self, k: int = 20) -> float | None:
-        a = self.log.array()
-        return None if a.shape[0] == 0 else float(np.mean(a[-k:, 3]))
-
-    def state_dict(self) -> dict[str, Any]:
-        return {
-            "steps": self.steps,
-            "episodes": self.episodes.copy(),
-            "log": self.log.array().copy(),
-        }
-
-    def load_state_dict(self, d: dict[str, Any]) -> None:
-        self.steps = int(d["steps"])
-        self.episodes = np.asarray(d["episodes"], dtype=np.int64).reshape(1).copy()
-        self.log = EpisodeLog()
-        self.log.append(np.asarray(d["log"], dtype=float).reshape(-1, 6))
-        self.obs = None  # episodes in flight are not saved: reset on the next learn
 
     def close(self) -> None:
         self.venv.close()

@@ -44,7 +44,13 @@ from typing import Any
 import numpy as np
 
 from tdlab.deep import common
-from tdlab.deep.common import NonFiniteError, ObsPacker, VecRunner, check_positive
+from tdlab.deep.common import (
+    EpisodeBooks,
+    NonFiniteError,
+    ObsPacker,
+    VecRunner,
+    check_positive,
+)
 from tdlab.errors import ConfigError, MissingDependencyError
 from tdlab.tabular.core import EpisodeLog
 
@@ -179,7 +185,7 @@ def make_runner(env: Any, num_envs: int, seed: int, vectorization: str = "sync")
     return VecRunner(venv if venv is not None else env, num_envs, seed, vectorization)
 
 
-class NextStepRunner:
+class NextStepRunner(EpisodeBooks):
     """The :class:`~tdlab.deep.common.VecRunner` interface for a next-step-autoreset vector env.
 
     Under ``AutoresetMode.NEXT_STEP`` the step that ends an episode returns the
@@ -296,24 +302,6 @@ class NextStepRunner:
             self._all_valid = True
         self.obs = packed
         return packed, reward, term, trunc, valid, self.mask, rows
-
-    def recent_return(self, k: int = 20) -> float | None:
-        a = self.log.array()
-        return None if a.shape[0] == 0 else float(np.mean(a[-k:, 3]))
-
-    def state_dict(self) -> dict[str, Any]:
-        return {
-            "steps": self.steps,
-            "episodes": self.episodes.copy(),
-            "log": self.log.array().copy(),
-        }
-
-    def load_state_dict(self, d: dict[str, Any]) -> None:
-        self.steps = int(d["steps"])
-        self.episodes = np.asarray(d["episodes"], dtype=np.int64).reshape(1).copy()
-        self.log = EpisodeLog()
-        self.log.append(np.asarray(d["log"], dtype=float).reshape(-1, 6))
-        self.obs = None  # episodes in flight are not saved: reset on the next learn
 
     def close(self) -> None:
         self.venv.close()

@@ -42,7 +42,7 @@ from typing import Any
 
 import numpy as np
 
-from tdlab.deep.common import ObsPacker
+from tdlab.deep.common import EpisodeBooks, ObsPacker
 from tdlab.errors import ConfigError, MissingDependencyError
 from tdlab.tabular.core import EpisodeLog
 
@@ -135,7 +135,7 @@ class RolloutWorker:
         self.core.close()
 
 
-class RemoteRollouts:
+class RemoteRollouts(EpisodeBooks):
     """The learner's side: the :class:`~tdlab.deep.common.VecRunner` counters and log, and
     K :class:`RolloutWorker` actors that collect whole rollouts (:meth:`collect`).
 
@@ -271,24 +271,9 @@ class RemoteRollouts:
         return rows
 
     # -- the VecRunner interface the harness reads ------------------------------------
-    def recent_return(self, k: int = 20) -> float | None:
-        a = self.log.array()
-        return None if a.shape[0] == 0 else float(np.mean(a[-k:, 3]))
-
-    def state_dict(self) -> dict[str, Any]:
-        return {
-            "steps": self.steps,
-            "episodes": self.episodes.copy(),
-            "log": self.log.array().copy(),
-        }
-
     def load_state_dict(self, d: dict[str, Any]) -> None:
-        self.steps = int(d["steps"])
-        self.episodes = np.asarray(d["episodes"], dtype=np.int64).reshape(1).copy()
-        self.log = EpisodeLog()
-        self.log.append(np.asarray(d["log"], dtype=float).reshape(-1, 6))
-        self._kill()
-        self.obs = None  # the actors are recreated (episodes in flight restart) on the next learn
+        super().load_state_dict(d)
+        self._kill()  # the actors are recreated (episodes in flight restart) on the next learn
 
     def _kill(self) -> None:
         for a in self.actors:
