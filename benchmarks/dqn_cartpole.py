@@ -34,9 +34,10 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
+from _sb3 import eval_stop, span  # noqa: E402  (benchmarks/_sb3.py)
+
 import tdlab  # noqa: E402
 from tdlab.run.config import read_config_file  # noqa: E402
-from tdlab.run.evaluate import eval_rng, evaluate_gym  # noqa: E402
 
 ENV = "CartPole-v1"
 TARGET, EVAL_FREQ, EVAL_EPISODES, BUDGET = 475.0, 2500, 20, 50_000
@@ -99,37 +100,8 @@ def sb3_run(seed: int, net_arch: list[int] | None = None) -> dict:
     import gymnasium as gym
     import torch
     from stable_baselines3 import DQN
-    from stable_baselines3.common.callbacks import BaseCallback
 
     torch.set_num_threads(1)
-
-    class EvalStop(BaseCallback):
-        """Evaluate like tdlab's harness; stop at the target; keep evaluation out of the clock."""
-
-        def __init__(self) -> None:
-            super().__init__()
-            self.eval_s = 0.0
-            self.hit: tuple[int, float] | None = None
-            self.t0 = time.perf_counter()
-
-        def _on_step(self) -> bool:
-            n = self.num_timesteps
-            if n % EVAL_FREQ:
-                return True
-            t = time.perf_counter()
-            model = self.model
-
-            def act(run: int, obs: np.ndarray, info: dict) -> int:
-                return int(model.predict(obs, deterministic=True)[0])
-
-            G, _, _ = evaluate_gym(
-                lambda: gym.make(ENV), act, 1, EVAL_EPISODES, eval_rng(seed, n), 500
-            )
-            self.eval_s += time.perf_counter() - t
-            if G.mean() >= TARGET:
-                self.hit = (n, time.perf_counter() - self.t0 - self.eval_s)
-                return False
-            return True
 
     model = DQN(
         "MlpPolicy",
@@ -140,9 +112,9 @@ def sb3_run(seed: int, net_arch: list[int] | None = None) -> dict:
         verbose=0,
         **ZOO,
     )
-    cb = EvalStop()
-    t0 = time.perf_counter()
-    cb.t0 = t0
+    cb = eval_stop(ENV, seed, EVAL_FREQ, EVAL_EPISODES, TARGET, 500, cast=int)
+    cb.start()
+    t0 = cb.t0
     model.learn(total_timesteps=BUDGET, callback=cb)
     train_s = time.perf_counter() - t0 - cb.eval_s
     return {
@@ -216,19 +188,13 @@ def print_table(rows: list[dict]) -> None:
         med[w] = float(np.median(secs)) if secs else float("nan")
         print(
             f"{w:<14} {len(hit)}/{len(rs):<4} "
-            f"{_span(steps, '{:,.0f}'):>16} {_span(secs, '{:.1f}'):>18} {sps:>8,.0f} "
+            f"{span(steps, '{:,.0f}'):>16} {span(secs, '{:.1f}'):>18} {sps:>8,.0f} "
             f"{(f'{np.mean(share):.0%}' if share else '-'):>12}"
         )
     if "sb3 zoo" in med:
         for w in who:
             if w != "sb3 zoo":
                 print(f"median time to target, {w} / sb3 zoo: {med[w] / med['sb3 zoo']:.2f}")
-
-
-def _span(xs: list, fmt: str) -> str:
-    if not xs:
-        return "-"
-    return f"{fmt.format(np.median(xs))} ({fmt.format(min(xs))}-{fmt.format(max(xs))})"
 
 
 if __name__ == "__main__":

@@ -35,9 +35,10 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
+from _sb3 import eval_stop, span  # noqa: E402  (benchmarks/_sb3.py)
+
 import tdlab  # noqa: E402
 from tdlab.run.config import read_config_file  # noqa: E402
-from tdlab.run.evaluate import eval_rng, evaluate_gym  # noqa: E402
 
 ENV = "CartPole-v1"
 TARGET, EVAL_FREQ, EVAL_EPISODES = 475.0, 2500, 20
@@ -87,42 +88,14 @@ def tdlab_run(seed: int, hyper: dict, label: str, budget: int) -> dict:
 
 
 def sb3_run(seed: int, budget: int) -> dict:
-    import gymnasium as gym
     import torch
     from stable_baselines3 import PPO
-    from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.env_util import make_vec_env
 
     torch.set_num_threads(1)
 
     def linear(v: float):  # noqa: ANN202  (SB3 schedules are callables of progress)
         return lambda progress: progress * v
-
-    class EvalStop(BaseCallback):
-        def __init__(self) -> None:
-            super().__init__()
-            self.next, self.eval_s, self.hit = EVAL_FREQ, 0.0, None
-            self.t0 = time.perf_counter()
-
-        def _on_step(self) -> bool:
-            n = self.num_timesteps
-            if n < self.next:
-                return True
-            self.next += EVAL_FREQ
-            t = time.perf_counter()
-            model = self.model
-
-            def act(run: int, obs: np.ndarray, info: dict) -> int:
-                return int(model.predict(obs, deterministic=True)[0])
-
-            G, _, _ = evaluate_gym(
-                lambda: gym.make(ENV), act, 1, EVAL_EPISODES, eval_rng(seed, n), 500
-            )
-            self.eval_s += time.perf_counter() - t
-            if G.mean() >= TARGET:
-                self.hit = (n, time.perf_counter() - self.t0 - self.eval_s)
-                return False
-            return True
 
     model = PPO(
         "MlpPolicy",
@@ -139,8 +112,8 @@ def sb3_run(seed: int, budget: int) -> dict:
         device="cpu",
         verbose=0,
     )
-    cb = EvalStop()
-    cb.t0 = time.perf_counter()
+    cb = eval_stop(ENV, seed, EVAL_FREQ, EVAL_EPISODES, TARGET, 500, cast=int)
+    cb.start()
     model.learn(total_timesteps=budget, callback=cb)
     train_s = time.perf_counter() - cb.t0 - cb.eval_s
     return {
@@ -221,19 +194,13 @@ def print_table(rows: list[dict]) -> None:
         med[w] = float(np.median(secs)) if secs else float("nan")
         sps = np.mean([r["steps_per_s"] for r in rs])
         print(
-            f"{w:<14} {len(hit)}/{len(rs):<4} {_span(steps, '{:,.0f}'):>24} "
-            f"{_span(secs, '{:.2f}'):>20} {sps:>8,.0f}"
+            f"{w:<14} {len(hit)}/{len(rs):<4} {span(steps, '{:,.0f}'):>24} "
+            f"{span(secs, '{:.2f}'):>20} {sps:>8,.0f}"
         )
     if "sb3 zoo" in med:
         for w in who:
             if w != "sb3 zoo":
                 print(f"median time to target, {w} / sb3 zoo: {med[w] / med['sb3 zoo']:.3f}")
-
-
-def _span(xs: list, fmt: str) -> str:
-    if not xs:
-        return "-"
-    return f"{fmt.format(np.median(xs))} ({fmt.format(min(xs))}-{fmt.format(max(xs))})"
 
 
 if __name__ == "__main__":

@@ -39,9 +39,10 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
+from _sb3 import eval_stop, span  # noqa: E402  (benchmarks/_sb3.py)
+
 import tdlab  # noqa: E402
 from tdlab.run.config import read_config_file  # noqa: E402
-from tdlab.run.evaluate import eval_rng, evaluate_gym  # noqa: E402
 
 ENV = "Pendulum-v1"
 TARGET, EVAL_FREQ, EVAL_EPISODES, BUDGET = -200.0, 2000, 10, 20_000
@@ -130,38 +131,8 @@ def sb3_run(seed: int) -> dict:
     import gymnasium as gym
     import torch
     from stable_baselines3 import SAC
-    from stable_baselines3.common.callbacks import BaseCallback
 
     torch.set_num_threads(1)
-
-    class EvalStop(BaseCallback):
-        """Evaluate like tdlab's harness; stop at the target; keep evaluation out of the clock."""
-
-        def __init__(self) -> None:
-            super().__init__()
-            self.eval_s = 0.0
-            self.hit: tuple[int, float] | None = None
-            self.t0 = time.perf_counter()
-
-        def _on_step(self) -> bool:
-            n = self.num_timesteps
-            if n % EVAL_FREQ:
-                return True
-            t = time.perf_counter()
-            model = self.model
-
-            def act(run: int, obs: np.ndarray, info: dict) -> np.ndarray:
-                return model.predict(obs, deterministic=True)[0]
-
-            G, _, _ = evaluate_gym(
-                lambda: gym.make(ENV), act, 1, EVAL_EPISODES, eval_rng(seed, n), 200
-            )
-            self.eval_s += time.perf_counter() - t
-            if G.mean() >= TARGET:
-                self.hit = (n, time.perf_counter() - self.t0 - self.eval_s)
-                return False
-            return True
-
     hyper = {**SB3_DEFAULTS, **ZOO}
     arch = hyper.pop("net_arch")
     model = SAC(
@@ -179,9 +150,9 @@ def sb3_run(seed: int) -> dict:
     venv = model.get_env()
     assert venv is not None
     venv.step = timers.wrap("env", venv.step)  # type: ignore[method-assign]
-    cb = EvalStop()
-    t0 = time.perf_counter()
-    cb.t0 = t0
+    cb = eval_stop(ENV, seed, EVAL_FREQ, EVAL_EPISODES, TARGET, 200)
+    cb.start()
+    t0 = cb.t0
     model.learn(total_timesteps=BUDGET, callback=cb)
     train_s = time.perf_counter() - t0 - cb.eval_s
     return {
@@ -246,20 +217,14 @@ def print_table(rows: list[dict]) -> None:
         med[w] = float(np.median(secs)) if secs else float("nan")
         shares = [f"{np.mean([r[f'{k}_share'] for r in rs]):.0%}" for k in ("update", "env", "act")]
         print(
-            f"{w:<13} {len(hit)}/{len(rs):<4} {_span(steps, '{:,.0f}'):>22} "
-            f"{_span(secs, '{:.1f}'):>18} {sps:>8,.0f} {shares[0]:>7} {shares[1]:>5} {shares[2]:>5}"
+            f"{w:<13} {len(hit)}/{len(rs):<4} {span(steps, '{:,.0f}'):>22} "
+            f"{span(secs, '{:.1f}'):>18} {sps:>8,.0f} {shares[0]:>7} {shares[1]:>5} {shares[2]:>5}"
         )
     print("(update, env, act: shares of the training time; the rest is replay and loop overhead)")
     if "sb3 zoo" in med:
         for w in who:
             if w != "sb3 zoo":
                 print(f"median time to target, {w} / sb3 zoo: {med[w] / med['sb3 zoo']:.2f}")
-
-
-def _span(xs: list, fmt: str) -> str:
-    if not xs:
-        return "-"
-    return f"{fmt.format(np.median(xs))} ({fmt.format(min(xs))}-{fmt.format(max(xs))})"
 
 
 if __name__ == "__main__":
