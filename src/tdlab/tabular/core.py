@@ -563,6 +563,9 @@ class TabularAgent:
                 if not active.any():
                     break
                 partial = not active.all()
+            ensure_room = getattr(self.algo, "ensure_room", None)
+            if ensure_room is not None:
+                ensure_room()
             # Runs that reached their episode target wait at the start of their
             # next episode: no env step, no learning, no RNG drawn for them by the env.
             s2, r, term, trunc = self.batch.step(a, active if partial else None)
@@ -650,6 +653,7 @@ class TabularAgent:
                 if not active.any():
                     break
                 partial = not active.all()
+            self.algo.ensure_room()  # type: ignore[attr-defined]
             any_done = False
             for i in range(R):
                 if partial and not active[i]:  # waits at the start of its next episode
@@ -715,7 +719,10 @@ class TabularAgent:
         assert isinstance(batch, GymBatch)
         wall0 = t_start - self.train_seconds
         env, index, end = batch.envs[0], batch.index, batch.end_state
-        step_one = self.algo.single_stepper()  # type: ignore[attr-defined]
+        algo = self.algo
+        step_one = algo.single_stepper()  # type: ignore[attr-defined]
+        room = getattr(type(algo.kstate), "room_kernel", None)  # type: ignore[attr-defined]
+        has_end = getattr(type(algo.kstate), "end_kernel", None) is not None  # type: ignore[attr-defined]
         off = int(index.starts[0]) if index.discrete else None
         ret, length, run_steps = (
             float(self.ep_return[0]),
@@ -726,6 +733,9 @@ class TabularAgent:
         aa, ss, steps = int(a[0]), int(s[0]), self.steps
         try:
             while steps < step_goal and (target_eps is None or self.episodes[0] < target_eps):
+                if room is not None and not room(algo.kstate):  # type: ignore[attr-defined]
+                    algo.grow()  # type: ignore[attr-defined]
+                    step_one = algo.single_stepper()  # type: ignore[attr-defined]
                 obs, rew, te, tr, _ = env.step(aa)
                 # A Discrete observation is its own index (less its start): no per-step call.
                 s2 = (
@@ -736,7 +746,7 @@ class TabularAgent:
                     else index.index(obs)
                 )
                 rew = float(rew)
-                aa = step_one(ss, aa, rew, s2, bool(te))
+                aa = step_one(ss, aa, rew, s2, bool(te), bool(tr) and not bool(te))
                 steps += 1
                 run_steps += 1
                 ret += rew
@@ -759,6 +769,9 @@ class TabularAgent:
                     self.log.append(rows)
                     self.episodes[0] += 1
                     ret, length = 0.0, 0
+                    if has_end:
+                        self.steps, self.run_steps[0] = steps, run_steps
+                        algo.end(np.zeros(1, dtype=np.int64))
                     ss = s[0] = self._reset(np.zeros(1, dtype=np.int64))[0]
                     aa = int(self.algo.start(np.zeros(1, dtype=np.int64), s)[0])
                     if callback is not None:
@@ -768,7 +781,7 @@ class TabularAgent:
                         self._sync_rng()
                         if callback(self, rows) is False:
                             break
-                        step_one = self.algo.single_stepper()  # type: ignore[attr-defined]
+                        step_one = algo.single_stepper()  # type: ignore[attr-defined]
         finally:
             batch.s[0] = s[0]
             self.steps, self.run_steps[0] = steps, run_steps
@@ -824,7 +837,10 @@ class TabularAgent:
                     chunk.step_limit = np.iinfo(np.int64).max // 2
                 taken, n = self.algo.model_chunk(self._model, env_rng, chunk)  # type: ignore[attr-defined]
                 self.steps += int(taken)
-                if chunk.err[0]:
+                if chunk.err[0] == 2:  # the algorithm's buffers are full: grow them, go on
+                    chunk.err[0] = 0
+                    self.algo.grow()  # type: ignore[attr-defined]
+                elif chunk.err[0]:
                     raise MDPError(
                         f"cannot sample a transition from state {int(chunk.err[1])} under action "
                         f"{int(chunk.err[2])}: its row of P is empty (a terminal state)."
@@ -976,12 +992,14 @@ class TabularAgent:
 class _ModelArrays:
     """A model batch's FiniteMDP as the kernels read it: its sampler's CSR tables, float64/int64.
 
-    ``arrays`` is the model part of :func:`tdlab.tabular.kernels.td_model_chunk`'s
-    arguments, in order; ``s`` and ``t`` are the batch's state and time arrays.
+    ``arrays`` is the :class:`~tdlab.tabular.kernels.KModel` the engine
+    (:func:`tdlab.tabular.kernels.model_chunk`) samples from; ``s`` and ``t``
+    are the batch's state and time arrays.
     """
 
     def __init__(self, batch: ModelBatch) -> None:
         from tdlab.mdp.finite import _Sampler
+        from tdlab.tabular.kernels import KModel
 
         mdp = batch.mdp
         sm = mdp.__dict__.get("_sampler_cache")
@@ -989,29 +1007,30 @@ class _ModelArrays:
             sm = _Sampler(mdp)
             mdp.__dict__["_sampler_cache"] = sm
 
+        # Writable C-contiguous copies: one array type per field, so one compiled engine.
         def f64(x: Any) -> np.ndarray:
-            return np.ascontiguousarray(x, dtype=np.float64)
+            return np.array(x, dtype=np.float64, order="C")
 
         def i64(x: Any) -> np.ndarray:
-            return np.ascontiguousarray(x, dtype=np.int64)
+            return np.array(x, dtype=np.int64, order="C")
 
         S, A = mdp.num_states, mdp.num_actions
         padded = np.zeros((0, 0)) if sm.padded is None else f64(sm.padded)
         row_lo = i64(sm.indptr[:-1])
         support = np.flatnonzero(mdp.start > 0)
-        self.arrays = (
+        self.arrays = KModel(
             padded,
             row_lo,
             f64(sm.cum),
             f64(sm.row_base),
             f64(sm.row_total),
             i64(sm.row_last),
-            np.ascontiguousarray(sm.empty, dtype=np.bool_),
+            np.array(sm.empty, dtype=np.bool_, order="C"),
             i64(sm.indices64),
             np.zeros(0) if sm.reward is None else f64(sm.reward),
             f64(np.broadcast_to(mdp.R_sa, (A, S))),
             np.zeros((0, 0)) if mdp.reward_std is None else f64(mdp.reward_std),
-            np.ascontiguousarray(mdp.terminal, dtype=np.bool_),
+            np.array(mdp.terminal, dtype=np.bool_, order="C"),
             f64(np.cumsum(mdp.start)),
             int(support[0]) if support.size == 1 else -1,
             int(batch.max_steps or 0),

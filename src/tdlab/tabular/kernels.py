@@ -32,10 +32,11 @@ model with unusual dtypes never reaches numba's type inference.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from numba import njit
+from numba.extending import overload
 
 from tdlab.errors import ConfigError
 
@@ -327,61 +328,233 @@ def td_step(
     select_epsilon_greedy(Q, Q2, True, all_runs, s2, eps, st, greedy, a2)
 
 
+# ---------------------------------------------------------------------- the algorithm hooks
+# The engine below runs any tabular algorithm whose per-run state is a NamedTuple
+# of arrays (and scalars) whose class names its kernels in class attributes:
+#
+#   start_kernel(algo, idx, states, eps, st, out)           required
+#       first actions of runs idx (in states, one per idx) into out[idx[j]]
+#   step_kernel(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2)
+#       required: learn from one transition of every run (only where active);
+#       the next actions of all runs into a2
+#   end_kernel(algo, idx, alpha, eps, gamma, st)            optional
+#       the episodes of runs idx just ended (Monte Carlo updates, trace resets)
+#   start_state_kernel(algo, idx, st, out) -> bool          optional
+#       start states of runs idx into out[j] (exploring starts); False: the env's
+#   room_kernel(algo) -> bool                               optional
+#       False when a run's buffers cannot take another step (the engine returns
+#       with err[0] = 2 and Python grows them)
+#
+# alpha and eps are per run (R,), from the algorithm's schedules; st is the
+# agent's kernel RNG. The hooks below are resolved at compile time from the
+# state's class (numba overloads), so each algorithm compiles its own engine and
+# numba caches it on disk like any kernel. Class names of kernel states must be
+# unique: numba's cache keys on them.
+def algo_start(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
+    """First actions of runs ``idx`` (compiled code only; see the hooks above)."""
+    raise TypeError("algo_start is called from compiled code only")
+
+
+def algo_step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
+    """One learning step of every run (compiled code only)."""
+    raise TypeError("algo_step is called from compiled code only")
+
+
+def algo_end(algo, idx, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
+    """Episodes of runs ``idx`` ended (compiled code only)."""
+    raise TypeError("algo_end is called from compiled code only")
+
+
+def algo_start_states(algo, idx, st, out):  # type: ignore[no-untyped-def]
+    """Start states the algorithm picks, or False (compiled code only)."""
+    raise TypeError("algo_start_states is called from compiled code only")
+
+
+def algo_room(algo):  # type: ignore[no-untyped-def]
+    """Whether the algorithm's buffers take another step (compiled code only)."""
+    raise TypeError("algo_room is called from compiled code only")
+
+
+def _hook(algo: Any, name: str, required: bool) -> Any:
+    fn = getattr(getattr(algo, "instance_class", None), name, None)
+    if fn is None and required:
+        raise TypeError(f"{algo} is not a kernel state with a {name}")
+    return fn
+
+
+@overload(algo_start, jit_options={"cache": True})
+def _ov_start(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
+    fn = _hook(algo, "start_kernel", True)
+
+    def impl(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
+        fn(algo, idx, states, eps, st, out)
+
+    return impl
+
+
+@overload(algo_step, jit_options={"cache": True})
+def _ov_step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
+    fn = _hook(algo, "step_kernel", True)
+
+    def impl(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
+        fn(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2)
+
+    return impl
+
+
+@overload(algo_end, jit_options={"cache": True})
+def _ov_end(algo, idx, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
+    fn = _hook(algo, "end_kernel", False)
+    if fn is None:
+
+        def nothing(algo, idx, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
+            return None
+
+        return nothing
+
+    def impl(algo, idx, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
+        fn(algo, idx, alpha, eps, gamma, st)
+
+    return impl
+
+
+@overload(algo_start_states, jit_options={"cache": True})
+def _ov_start_states(algo, idx, st, out):  # type: ignore[no-untyped-def]
+    fn = _hook(algo, "start_state_kernel", False)
+    if fn is None:
+
+        def env_starts(algo, idx, st, out):  # type: ignore[no-untyped-def]
+            return False
+
+        return env_starts
+
+    def impl(algo, idx, st, out):  # type: ignore[no-untyped-def]
+        return fn(algo, idx, st, out)
+
+    return impl
+
+
+@overload(algo_room, jit_options={"cache": True})
+def _ov_room(algo):  # type: ignore[no-untyped-def]
+    fn = _hook(algo, "room_kernel", False)
+    if fn is None:
+
+        def always(algo):  # type: ignore[no-untyped-def]
+            return True
+
+        return always
+
+    def impl(algo):  # type: ignore[no-untyped-def]
+        return fn(algo)
+
+    return impl
+
+
+# ---------------------------------------------------------------------- entry points for Python
 @njit(cache=True)
-def td_step_one(
-    kind: int,
-    Q: np.ndarray,
-    Q2: np.ndarray,
-    s: int,
-    a: int,
-    r: float,
-    s2: int,
-    terminated: bool,
-    alpha: float,
-    eps: float,
-    gamma: float,
-    st: np.ndarray,
-    iw: np.ndarray,
-    fw: np.ndarray,
-    bw: np.ndarray,
-) -> int:
-    """:func:`td_step` for a single run from scalars; returns the next action.
+def start_runs(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
+    """:data:`algo_start` from Python (one call for all runs ``idx``)."""
+    algo_start(algo, idx, states, eps, st, out)
+
+
+@njit(cache=True)
+def step_runs(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
+    """:data:`algo_step` from Python (one call per step of all runs)."""
+    algo_step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2)
+
+
+@njit(cache=True)
+def end_runs(algo, idx, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
+    """:data:`algo_end` from Python."""
+    algo_end(algo, idx, alpha, eps, gamma, st)
+
+
+@njit(cache=True)
+def start_states_of(algo, idx, st, out):  # type: ignore[no-untyped-def]
+    """:data:`algo_start_states` from Python: True when the algorithm chose ``out``."""
+    return algo_start_states(algo, idx, st, out)
+
+
+@njit(cache=True)
+def step_one(algo, s, a, r, s2, term, trunc, alpha, eps, gamma, st, iw, fw, bw):  # type: ignore[no-untyped-def]
+    """:func:`step_runs` for a single run, from and to scalars; returns the next action.
 
     One run stepping a Gymnasium env calls this once per step, and a call with
-    few arguments costs a fraction of one with seventeen arrays. ``iw``
-    (int64, ``(6, 1)``), ``fw`` (float64, ``(3, 1)``) and ``bw`` (bool, ``(3, 1)``)
-    are scratch space.
+    a dozen scalars costs a fraction of one with a dozen arrays. ``iw`` (int64,
+    ``(4, 1)``), ``fw`` (float64, ``(3, 1)``) and ``bw`` (bool, ``(3, 1)``) are
+    scratch space.
     """
-    iw[0, 0], iw[1, 0], iw[2, 0], iw[3, 0] = s, a, s2, 0
+    iw[0, 0], iw[1, 0], iw[2, 0] = s, a, s2
     fw[0, 0], fw[1, 0], fw[2, 0] = r, alpha, eps
-    bw[0, 0], bw[1, 0] = terminated, True
-    td_step(kind, Q, Q2, iw[0], iw[1], fw[0], iw[2], bw[0], bw[1], fw[1], fw[2], gamma, st,
-            iw[3], iw[4], bw[2], iw[5])  # fmt: skip
-    return int(iw[5, 0])
+    bw[0, 0], bw[1, 0], bw[2, 0] = term, trunc, True
+    algo_step(algo, iw[0], iw[1], fw[0], iw[2], bw[0], bw[1], bw[2], fw[1], fw[2], gamma, st, iw[3])
+    return int(iw[3, 0])
+
+
+# ---------------------------------------------------------------------- the model engine
+class KModel(NamedTuple):
+    """A FiniteMDP's sampler tables as the engine reads them (float64 / int64 / bool arrays)."""
+
+    padded: np.ndarray  # (A*S, k) within-row running sums, or (0, 0): binary search instead
+    row_lo: np.ndarray  # first CSR position of each row a*S + s
+    cum: np.ndarray  # global running sum of the CSR probabilities
+    row_base: np.ndarray
+    row_total: np.ndarray
+    row_last: np.ndarray
+    row_empty: np.ndarray  # rows with no successor (terminal states)
+    succ: np.ndarray  # successor state of each CSR position
+    reward_nnz: np.ndarray  # reward of each CSR position, or (0,): R_sa instead
+    R_sa: np.ndarray  # (A, S) expected rewards
+    reward_std: np.ndarray  # (A, S) Gaussian reward noise, or (0, 0)
+    terminal: np.ndarray  # (S,) bool
+    start_cum: np.ndarray  # running sum of the start distribution
+    start_only: int  # the start state when there is only one, else -1
+    max_steps: int  # the TimeLimit, 0 for none
 
 
 @njit(cache=True)
-def td_model_chunk(
-    kind: int,
-    Q: np.ndarray,
-    Q2: np.ndarray,
-    # the model (FiniteMDP's sampler tables)
-    padded: np.ndarray,
-    row_lo: np.ndarray,
-    cum: np.ndarray,
-    row_base: np.ndarray,
-    row_total: np.ndarray,
-    row_last: np.ndarray,
-    row_empty: np.ndarray,
-    succ: np.ndarray,
-    reward_nnz: np.ndarray,
-    R_sa: np.ndarray,
-    reward_std: np.ndarray,
-    terminal: np.ndarray,
-    start_cum: np.ndarray,
-    start_only: int,
-    max_steps: int,
-    # hyperparameters
+def _sample_successor(m: Any, x: int, b: int, u: float) -> tuple[int, float]:
+    # (S', R) for state x and action b from the uniform u, as _Sampler.sample finds it:
+    # the padded within-row table, or a binary search of the global running sum.
+    row = b * m.terminal.size + x
+    if m.padded.shape[0] > 0:
+        k = 0
+        for j in range(m.padded.shape[1]):
+            k += m.padded[row, j] <= u
+        pos = m.row_lo[row] + k
+    else:
+        target = u * m.row_total[row] + m.row_base[row]
+        lo, hi = 0, m.cum.size  # searchsorted(cum, target, side="right")
+        while lo < hi:
+            mid = (lo + hi) >> 1
+            if m.cum[mid] <= target:
+                lo = mid + 1
+            else:
+                hi = mid
+        pos = min(lo, m.row_last[row])
+    rew = m.R_sa[b, x] if m.reward_nnz.size == 0 else m.reward_nnz[pos]
+    return m.succ[pos], rew
+
+
+@njit(cache=True)
+def _sample_start(m: Any, st: np.ndarray) -> int:
+    if m.start_only >= 0:
+        return m.start_only
+    target = random(st) * m.start_cum[-1]
+    lo, hi = 0, m.start_cum.size
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if m.start_cum[mid] <= target:
+            lo = mid + 1
+        else:
+            hi = mid
+    return min(lo, m.start_cum.size - 1)
+
+
+@njit(cache=True)
+def model_chunk(
+    algo: Any,
+    m: Any,
     gamma: float,
     sched: np.ndarray,
     per_episode: bool,
@@ -403,15 +576,19 @@ def td_model_chunk(
     rows: np.ndarray,
     err: np.ndarray,
 ) -> tuple[int, int]:
-    """Advance all runs of a one-step TD learner on a model by up to ``step_limit`` steps.
+    """Advance all runs of a tabular algorithm on a model by up to ``step_limit`` steps.
 
     One step is what :meth:`tdlab.tabular.core.TabularAgent.learn` does per
     loop: every active run samples ``(S', R)`` (uniforms from ``env_rng``, run
-    order), :func:`td_step` learns and picks actions (``agent_rng``), finished
-    episodes are written to ``rows`` (``run, episode, run_step, return,
-    length``), and their runs restart from the start distribution with a
-    fresh epsilon-greedy action. Runs with ``episodes >= target_eps`` (when
-    ``target_eps >= 0``) wait at the start of their next episode.
+    order, then the reward noise), the algorithm learns and picks the next
+    actions (:data:`algo_step`, drawing from ``agent_rng``), finished episodes
+    are written to ``rows`` (``run, episode, run_step, return, length``), the
+    algorithm hears of them (:data:`algo_end`), and their runs restart in start
+    states (the algorithm's, or the start distribution's from ``env_rng``) with
+    fresh first actions (:data:`algo_start`). Runs with ``episodes >=
+    target_eps`` (when ``target_eps >= 0``) wait at the start of their next
+    episode. ``sched`` holds the alpha (0..3) and epsilon (4..7) schedules,
+    counted in episodes or steps (``per_episode``).
 
     The chunk ends after ``step_limit`` steps, when no run is active, when
     ``episode_limit`` episodes finished in it, or when ``rows`` could not hold
@@ -419,21 +596,20 @@ def td_model_chunk(
 
     Returns:
         ``(steps_taken, rows_written)``. ``err[0] = 1`` (with the state and
-        action in ``err[1:3]``) when a row of P to sample from was empty.
+        action in ``err[1:3]``) when a row of P to sample from was empty;
+        ``err[0] = 2`` when the algorithm's buffers are full (before the step).
     """
-    R = Q.shape[0]
-    all_runs = np.arange(R)
+    R = s.size
     active = np.ones(R, dtype=np.bool_)
     s2 = np.empty(R, dtype=np.int64)
     a2 = np.empty(R, dtype=np.int64)
     rew = np.zeros(R)
     term = np.zeros(R, dtype=np.bool_)
-    done = np.zeros(R, dtype=np.bool_)
+    trunc = np.zeros(R, dtype=np.bool_)
     alpha = np.empty(R)
     eps = np.empty(R)
-    greedy = np.empty(R, dtype=np.int64)
-    coin = np.empty(R, dtype=np.bool_)
     idx = np.empty(R, dtype=np.int64)
+    starts = np.empty(R, dtype=np.int64)
     taken, n_rows = 0, 0
     while taken < step_limit and n_rows + R <= rows.shape[0]:
         any_active = False
@@ -442,6 +618,9 @@ def td_model_chunk(
             any_active = any_active or active[i]
         if not any_active:
             break
+        if not algo_room(algo):
+            err[0] = 2
+            return taken, n_rows
         step = steps0 + taken
         for i in range(R):
             c = float(episodes[i]) if per_episode else float(step)
@@ -451,46 +630,25 @@ def td_model_chunk(
         for i in range(R):
             rew[i] = 0.0
             term[i] = False
-            done[i] = False
+            trunc[i] = False
             s2[i] = s[i]
             if not active[i]:
                 continue
-            row = a[i] * terminal.size + s[i]
-            if row_empty[row]:
+            if m.row_empty[a[i] * m.terminal.size + s[i]]:
                 err[0], err[1], err[2] = 1, s[i], a[i]
                 return taken, n_rows
-            u = random(env_rng)
-            # The successor's position in the CSR data, found as _Sampler.sample finds it:
-            # the padded within-row table, or a binary search of the global running sum.
-            if padded.shape[0] > 0:
-                k = 0
-                for j in range(padded.shape[1]):
-                    k += padded[row, j] <= u
-                pos = row_lo[row] + k
-            else:
-                target = u * row_total[row] + row_base[row]
-                lo, hi = 0, cum.size  # searchsorted(cum, target, side="right")
-                while lo < hi:
-                    mid = (lo + hi) >> 1
-                    if cum[mid] <= target:
-                        lo = mid + 1
-                    else:
-                        hi = mid
-                pos = min(lo, row_last[row])
-            s2[i] = succ[pos]
-            rew[i] = R_sa[a[i], s[i]] if reward_nnz.size == 0 else reward_nnz[pos]
-        if reward_std.size:
+            s2[i], rew[i] = _sample_successor(m, s[i], a[i], random(env_rng))
+        if m.reward_std.size:
             for i in range(R):
                 if active[i]:
-                    rew[i] += reward_std[a[i], s[i]] * normal(env_rng)
+                    rew[i] += m.reward_std[a[i], s[i]] * normal(env_rng)
         for i in range(R):
             if active[i]:
                 t[i] += 1
-                term[i] = terminal[s2[i]]
-                done[i] = term[i] or (max_steps > 0 and t[i] >= max_steps)
+                term[i] = m.terminal[s2[i]]
+                trunc[i] = not term[i] and m.max_steps > 0 and t[i] >= m.max_steps
         # -- the learner
-        td_step(kind, Q, Q2, s, a, rew, s2, term, active, alpha, eps, gamma, agent_rng,
-                all_runs, greedy, coin, a2)  # fmt: skip
+        algo_step(algo, s, a, rew, s2, term, trunc, active, alpha, eps, gamma, agent_rng, a2)
         taken += 1
         n_done = 0
         for i in range(R):
@@ -500,7 +658,7 @@ def td_model_chunk(
             run_steps[i] += 1
             ep_return[i] += rew[i]
             ep_length[i] += 1
-            if done[i]:
+            if term[i] or trunc[i]:
                 rows[n_rows, 0] = i
                 rows[n_rows, 1] = episodes[i]
                 rows[n_rows, 2] = run_steps[i]
@@ -516,28 +674,20 @@ def td_model_chunk(
             s[i] = s2[i]
             a[i] = a2[i]
         if n_done:
-            # -- resets: start states (env_rng), then first actions (agent_rng)
+            done = idx[:n_done]
             for j in range(n_done):
-                i = idx[j]
-                t[i] = 0
-                if start_only >= 0:
-                    s[i] = start_only
-                else:
-                    target = random(env_rng) * start_cum[-1]
-                    lo, hi = 0, start_cum.size
-                    while lo < hi:
-                        mid = (lo + hi) // 2
-                        if start_cum[mid] <= target:
-                            lo = mid + 1
-                        else:
-                            hi = mid
-                    s[i] = min(lo, start_cum.size - 1)
-            for j in range(n_done):
-                i = idx[j]
+                i = done[j]
                 c = float(episodes[i]) if per_episode else float(steps0 + taken)
+                alpha[i] = schedule_value(sched, 0, c)
                 eps[i] = schedule_value(sched, 4, c)
-            select_epsilon_greedy(Q, Q2, kind == DOUBLE_Q, idx[:n_done], s[idx[:n_done]], eps,
-                                  agent_rng, greedy, a)  # fmt: skip
+            algo_end(algo, done, alpha, eps, gamma, agent_rng)
+            # -- resets: start states (the algorithm's from agent_rng, or env_rng's), then first actions
+            chosen = algo_start_states(algo, done, agent_rng, starts)
+            for j in range(n_done):
+                i = done[j]
+                t[i] = 0
+                s[i] = starts[j] if chosen else _sample_start(m, env_rng)
+            algo_start(algo, done, s[done], eps, agent_rng, a)
         if n_rows >= episode_limit:
             break
     return taken, n_rows
