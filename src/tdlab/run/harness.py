@@ -527,6 +527,20 @@ class Experiment:
         """Train up to the next evaluation or checkpoint point (or the end)."""
         st, cfg, agent = self.state, self.cfg, self.agent
         step_points = [p for p in (st.next_eval, st.next_ckpt_step, stop_after) if p is not None]
+        from tdlab.tabular.core import TabularAgent
+
+        if isinstance(agent, TabularAgent):
+            # The compiled engine pauses exactly at the next evaluation or checkpoint and
+            # reports whole chunks of episodes, instead of stopping after every episode.
+            agent.learn(
+                total_steps=cfg.steps,
+                episodes=cfg.episodes,
+                callback=self._episode_callback(None, None),
+                until_step=min((p for p in step_points if p > agent.steps), default=None),
+                until_count=st.next_ckpt_count if cfg.steps is None else None,
+                callback_per_chunk=True,
+            )
+            return
         if cfg.steps is not None:
             upto = min([cfg.steps, *(p for p in step_points if p > agent.steps)])
             if self.kind == "bandit":

@@ -509,6 +509,9 @@ class TabularAgent:
         total_steps: int | None = None,
         episodes: int | None = None,
         callback: Callable[[TabularAgent, np.ndarray], bool | None] | None = None,
+        until_step: int | None = None,
+        until_count: int | None = None,
+        callback_per_chunk: bool = False,
     ) -> TabularAgent:
         """Train until every run has ``episodes`` episodes, or ``total_steps`` steps.
 
@@ -517,6 +520,15 @@ class TabularAgent:
         the others finish. ``callback(agent, rows)`` is called after each step
         that finished episodes (rows as in :class:`EpisodeLog`) and when the
         loop ends (empty rows); returning False stops the loop after that step.
+
+        ``until_step`` and ``until_count`` pause the loop early, for a caller
+        that evaluates or checkpoints there: on a model batch exactly when
+        :attr:`steps` reaches ``until_step`` or the log holds ``until_count``
+        episodes; on Gymnasium envs after the first step that finished
+        episodes at or past them. With ``callback_per_chunk`` the compiled
+        engine calls ``callback`` once per kernel call with all the episodes
+        it finished (a progress bar needs no more), instead of after every
+        step that finished one.
         """
         if (total_steps is None) == (episodes is None):
             raise ConfigError("learn needs exactly one of total_steps or episodes.")
@@ -525,7 +537,11 @@ class TabularAgent:
         )
         target_eps = None if episodes is None else check_positive_int("episodes", episodes)
         if getattr(self.algo, "compiled", False) and isinstance(self.batch, ModelBatch):
-            return self._learn_model(target_steps, target_eps, callback)
+            return self._learn_model(
+                target_steps, target_eps, callback, until_step, until_count, callback_per_chunk
+            )
+        if until_step is not None or until_count is not None:
+            callback = _pausing(callback, until_step, until_count)
         try:
             if getattr(self.algo, "compiled", False) and isinstance(self.batch, GymBatch):
                 return self._learn_gym(target_steps, target_eps, callback)
@@ -798,6 +814,9 @@ class TabularAgent:
         target_steps: int | None,
         target_eps: int | None,
         callback: Callable[[TabularAgent, np.ndarray], bool | None] | None,
+        until_step: int | None = None,
+        until_count: int | None = None,
+        per_chunk: bool = False,
     ) -> TabularAgent:
         """The step loop of a compiled algorithm on a model batch: one kernel call per chunk."""
         from tdlab.errors import MDPError
@@ -813,7 +832,7 @@ class TabularAgent:
         if self._model is None:
             self._model = _ModelArrays(batch)
         chunk = _Chunk(self.runs, np.ascontiguousarray(self._a, dtype=np.int64))
-        chunk.episode_limit = 1 if callback is not None else chunk.rows.shape[0]
+        per_episode_calls = callback is not None and not per_chunk
         chunk.target_eps = -1 if target_eps is None else target_eps
         env_rng = rng_state(batch.rng)
         self._model.s = batch.s = np.ascontiguousarray(batch.s, dtype=np.int64)
@@ -835,6 +854,17 @@ class TabularAgent:
                     if not (self.episodes < target_eps).any():
                         break
                     chunk.step_limit = np.iinfo(np.int64).max // 2
+                if until_step is not None:
+                    if self.steps >= until_step:
+                        break
+                    chunk.step_limit = min(chunk.step_limit, until_step - self.steps)
+                if per_chunk:  # a callback per chunk: keep chunks short enough for a progress bar
+                    chunk.step_limit = min(chunk.step_limit, max(1, _Chunk.RUN_STEPS // self.runs))
+                chunk.episode_limit = 1 if per_episode_calls else chunk.rows.shape[0]
+                if until_count is not None:
+                    if self.log.count >= until_count:
+                        break
+                    chunk.episode_limit = min(chunk.episode_limit, until_count - self.log.count)
                 taken, n = self.algo.model_chunk(self._model, env_rng, chunk)  # type: ignore[attr-defined]
                 self.steps += int(taken)
                 if chunk.err[0] == 2:  # the algorithm's buffers are full: grow them, go on
@@ -988,6 +1018,25 @@ class TabularAgent:
         self.log.append(np.asarray(d["log"], dtype=float).reshape(-1, 6))
 
 
+def _pausing(
+    callback: Callable[[TabularAgent, np.ndarray], bool | None] | None,
+    until_step: int | None,
+    until_count: int | None,
+) -> Callable[[TabularAgent, np.ndarray], bool | None]:
+    """``callback`` that also stops the loop once ``until_step`` / ``until_count`` is reached."""
+
+    def wrapped(agent: TabularAgent, rows: np.ndarray) -> bool | None:
+        out = None if callback is None else callback(agent, rows)
+        if rows.size and (
+            (until_step is not None and agent.steps >= until_step)
+            or (until_count is not None and agent.log.count >= until_count)
+        ):
+            return False
+        return out
+
+    return wrapped
+
+
 # ---------------------------------------------------------------------- kernel inputs
 class _ModelArrays:
     """A model batch's FiniteMDP as the kernels read it: its sampler's CSR tables, float64/int64.
@@ -1044,6 +1093,8 @@ class _Chunk:
 
     #: Rows of finished episodes one call may write (at least one step's worth of runs).
     ROWS = 65_536
+    #: Run-steps of one call when a callback follows every call (about 20-50 ms).
+    RUN_STEPS = 2_000_000
 
     def __init__(self, runs: int, a: np.ndarray) -> None:
         self.a = a
