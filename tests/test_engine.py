@@ -38,7 +38,9 @@ def test_until_count_pauses_after_the_step_that_reached_it():
 def test_a_per_chunk_callback_sees_every_episode_once():
     seen: list[np.ndarray] = []
     a = _agent(runs=4)
-    a.learn(episodes=300, callback=lambda ag, rows: seen.append(rows.copy()), callback_per_chunk=True)
+    a.learn(
+        episodes=300, callback=lambda ag, rows: seen.append(rows.copy()), callback_per_chunk=True
+    )
     rows = np.concatenate([r for r in seen if r.size])
     assert np.array_equal(rows[:, :5], a.log.array()[:, :5])
     assert len(seen) < 300  # chunks of many episodes, not one call per episode

@@ -9,6 +9,9 @@ from __future__ import annotations
 
 import difflib
 from collections.abc import Iterable
+from typing import Any
+
+import numpy as np
 
 
 class TdlabError(Exception):
@@ -29,6 +32,35 @@ class UnknownNameError(TdlabError, LookupError):
 
 class MissingDependencyError(TdlabError, ImportError):
     """An optional extra is needed but not installed."""
+
+
+class KernelError(TdlabError, TypeError):
+    """A compiled (numba) kernel could not be compiled for the arguments it got: a tdlab bug."""
+
+
+def call_kernel(kernel: Any, *args: Any, family: str = "tdlab") -> Any:
+    """``kernel(*args)``, with a numba compile error turned into one :class:`KernelError` sentence.
+
+    tdlab converts every kernel argument to float64 / int64 / bool arrays up
+    front, so a compile error means a tdlab bug, never bad user input; the
+    sentence names the kernel and the argument types it got.
+    """
+    try:
+        return kernel(*args)
+    except Exception as err:
+        from numba.core.errors import NumbaError
+
+        if not isinstance(err, NumbaError):
+            raise
+        types = ", ".join(
+            f"{a.dtype}[{a.ndim}d]" if isinstance(a, np.ndarray) else type(a).__name__ for a in args
+        )
+        first = str(err).strip().splitlines()[0] if str(err).strip() else type(err).__name__
+        raise KernelError(
+            f"the compiled {family} kernel {getattr(kernel, '__name__', kernel)} cannot run on "
+            f"arguments ({types}): {first}; tdlab passes float64 tables and int64 indices, "
+            "so please report this as a tdlab bug."
+        ) from None
 
 
 def suggest(name: str, choices: Iterable[str]) -> str:

@@ -39,7 +39,7 @@ Implementation details that matter:
   kernel costs about 25 microseconds a call (numba unboxes it), which is why
   Python hands a kernel whole chunks of steps.
 * A compile or typing error in numba never reaches a user as a traceback:
-  :func:`call` turns it into one :class:`KernelError` sentence (a
+  :func:`call` turns it into one :class:`~tdlab.errors.KernelError` sentence (a
   :class:`~tdlab.errors.TdlabError`, which the command line prints as one line)
   naming the kernel and the argument types it got.
 """
@@ -51,29 +51,13 @@ from typing import Any
 
 import numpy as np
 from numba import njit
-from numba.core.errors import NumbaError
 
-from tdlab.errors import TdlabError
-
-
-class KernelError(TdlabError, TypeError):
-    """A compiled bandit kernel could not be compiled for the arguments it got."""
+from tdlab.errors import call_kernel
 
 
 def call(kernel: Any, *args: Any) -> Any:
-    """``kernel(*args)``, with a numba compile error turned into one :class:`KernelError` sentence."""
-    try:
-        return kernel(*args)
-    except NumbaError as err:
-        types = ", ".join(
-            f"{a.dtype}[{a.ndim}d]" if isinstance(a, np.ndarray) else type(a).__name__ for a in args
-        )
-        first = str(err).strip().splitlines()[0] if str(err).strip() else type(err).__name__
-        raise KernelError(
-            f"the compiled bandit kernel {getattr(kernel, '__name__', kernel)} cannot run on "
-            f"arguments ({types}): {first}; tdlab passes float64 tables and int64 arms, "
-            "so please report this as a tdlab bug."
-        ) from None
+    """``kernel(*args)`` through :func:`tdlab.errors.call_kernel` (a compile error is one sentence)."""
+    return call_kernel(kernel, *args, family="bandit")
 
 
 # ---------------------------------------------------------------------- per-run pieces

@@ -28,6 +28,7 @@ from typing import Any
 
 import numpy as np
 
+from tdlab.errors import call_kernel
 from tdlab.explore import Constant, parse_schedule
 from tdlab.tabular import kernels
 
@@ -125,20 +126,27 @@ class KernelAlgorithm:
             return None
         idx = _int64(idx)
         out = self._starts[: idx.size].copy()
-        chosen = kernels.start_states_of(self.kstate, idx, self.agent.kernel_rng, out)
+        chosen = _call(kernels.start_states_of, self.kstate, idx, self.agent.kernel_rng, out)
         return out if chosen else None
 
     def start(self, idx: np.ndarray, s: np.ndarray) -> np.ndarray:
         out = self._out.copy()
         idx = _int64(idx)
-        kernels.start_runs(
-            self.kstate, idx, _int64(s), self.current_epsilon(), self.agent.kernel_rng, out
+        _call(
+            kernels.start_runs,
+            self.kstate,
+            idx,
+            _int64(s),
+            self.current_epsilon(),
+            self.agent.kernel_rng,
+            out,
         )
         return out[idx]
 
     def step(self, s, a, r, s2, terminated, truncated, active) -> np.ndarray:  # type: ignore[no-untyped-def]
         a2 = self._out.copy()
-        kernels.step_runs(
+        _call(
+            kernels.step_runs,
             self.kstate,
             _int64(s),
             _int64(a),
@@ -158,7 +166,8 @@ class KernelAlgorithm:
     def end(self, idx: np.ndarray) -> None:
         if getattr(type(self.kstate), "end_kernel", None) is None:
             return
-        kernels.end_runs(
+        _call(
+            kernels.end_runs,
             self.kstate,
             _int64(idx),
             self.current_alpha(),
@@ -176,7 +185,8 @@ class KernelAlgorithm:
     def step_one(self, s: int, a: int, r: float, s2: int, terminated: bool, truncated: bool) -> int:
         """:meth:`step` for a single run, from and to Python numbers (the same draws)."""
         return int(
-            kernels.step_one(
+            _call(
+                kernels.step_one,
                 self.kstate,
                 s,
                 a,
@@ -214,7 +224,7 @@ class KernelAlgorithm:
             typeof(x) for x in (algo, 0, 0, 0.0, 0, False, False, alpha, eps, g, st, iw, fw, bw)
         )
         if sig not in kernels.step_one.overloads:
-            kernels.step_one.compile(sig)  # compiles (or loads from the cache); runs nothing
+            _call(kernels.step_one.compile, sig)  # compiles (or loads from the cache); runs nothing
         entry = kernels.step_one.overloads[sig].entry_point  # type: ignore[attr-defined]
 
         def stepper(s: int, a: int, r: float, s2: int, terminated: bool, truncated: bool) -> int:
@@ -226,7 +236,8 @@ class KernelAlgorithm:
     def model_chunk(self, m: Any, env_rng: np.ndarray, chunk: Any) -> tuple[int, int]:
         """Advance every run by up to ``chunk.step_limit`` steps on the model ``m`` (one kernel call)."""
         ag = self.agent
-        return kernels.model_chunk(  # type: ignore[no-any-return]
+        return _call(  # type: ignore[no-any-return]
+            kernels.model_chunk,
             self.kstate,
             m.arrays,
             self.gamma,
@@ -256,3 +267,7 @@ def _int64(x: np.ndarray) -> np.ndarray:
 
 def _bool(x: np.ndarray) -> np.ndarray:
     return x if x.dtype == np.bool_ and x.flags.c_contiguous else np.ascontiguousarray(x, np.bool_)
+
+
+def _call(kernel: Any, *args: Any) -> Any:
+    return call_kernel(kernel, *args, family="tabular")
