@@ -1,37 +1,67 @@
-"""Control with eligibility traces: SARSA(lambda) and Watkins's Q(lambda).
+"""Control with eligibility traces: SARSA(lambda), true online SARSA(lambda) and Watkins's Q(lambda).
 
 Sutton & Barto (2018), chapter 12, with one-hot (tabular) features:
 
 * ``sarsa-lambda`` (Rummery & Niranjan 1994; S&B 12.7): with
   ``delta = R + gamma Q(S', A') - Q(S, A)`` for the action ``A'`` the
   epsilon-greedy policy takes next, every step does
-  ``z(S, A) += 1`` (accumulating) or ``z(S, A) = 1`` (replacing),
-  ``Q += alpha delta z``, ``z <- gamma lambda z``.
-* ``q-lambda`` (Watkins 1989; S&B 12.10): the same with the greedy target
-  ``delta = R + gamma max_a Q(S', a) - Q(S, A)``; the traces decay by
-  ``gamma lambda`` after a greedy next action and are cut to zero after an
-  exploratory one (a next action that ties with the best counts as greedy),
-  since the returns after it no longer follow the greedy policy.
+  ``z(S, A) += 1`` (``trace="accumulating"``) or ``z(S, A) = 1``
+  (``"replacing"``, Singh & Sutton 1996), ``Q += alpha delta z``,
+  ``z <- gamma lambda z``.
+* ``sarsa-lambda`` with ``trace="dutch"``: true online SARSA(lambda) (van
+  Seijen & Sutton 2014; S&B 12.8). With ``Q = Q(S, A)``, ``Q' = Q(S', A')``
+  (0 after a terminal state) and ``Q_old`` the ``Q'`` of the previous step
+  (0 at an episode's start): the dutch trace
+  ``z <- gamma lambda z + (1 - alpha gamma lambda z(S, A)) e_{S,A}``, then
+  ``Q += alpha (delta + Q - Q_old) z - alpha (Q - Q_old) e_{S,A}``,
+  ``Q_old <- Q'``.
+* ``q-lambda`` (Watkins 1989; S&B 12.10): the accumulating or replacing
+  update with the greedy target ``delta = R + gamma max_a Q(S', a) - Q(S, A)``;
+  the traces decay by ``gamma lambda`` after a greedy next action and are cut
+  to zero after an exploratory one (a next action that ties with the best
+  counts as greedy), since the returns after it no longer follow the greedy
+  policy.
 
-Implementation details that matter: traces ``z`` have shape ``(R, S, A)`` and
-are reset at the end of every episode; one step is one update of the whole
-table per run (``O(R S A)``), which is what tabular traces cost; terminal
-states are never bootstrapped from, truncated ones (a TimeLimit) are.
+Implementation details that matter:
+
+* ``A'`` is drawn (every run, random tie-breaking) before the update, from the
+  table the update then changes, as in the book's loop; the draws are those of
+  one-step SARSA, so ``lam = 0`` gives SARSA's tables bit for bit.
+* The traces ``z`` have shape ``(R, S, A)`` and are reset at the end of every
+  episode. A step costs ``O(pairs visited in the episode)``, not ``O(S A)``:
+  each run keeps the list of the ``(S, A)`` pairs it visited since its
+  episode started (``pairs[i, :count[i]]``, flat indices ``s A + a``;
+  ``listed`` marks them), and the update and the decay run over that list
+  only. Every other entry of ``z`` is exactly 0, where the full-table update
+  ``Q += c z`` and ``z *= d`` change nothing, so the list gives the full-table
+  result exactly. A cut (Q(lambda)'s exploratory step, or ``gamma lambda = 0``)
+  and the episode's end zero the listed entries and empty the list.
+* Terminal states are never bootstrapped from, truncated ones (a TimeLimit)
+  are; a terminal state's row of ``Q`` is set to 0 when it is reached (so an
+  env without a model ends up with ``Q(terminal) = 0`` too).
+* The step loop is compiled (:mod:`tdlab.tabular.kernels`, the engine of
+  :mod:`tdlab.tabular.engine`): on an env that publishes its model one kernel
+  call advances all ``R`` runs by a chunk of steps.
 """
 
 from __future__ import annotations
 
 import dataclasses
-from typing import Any
+from typing import Any, ClassVar, NamedTuple
 
 import numpy as np
+from numba import njit
 
-from tdlab.explore import epsilon_greedy, parse_schedule, row_max
+from tdlab.tabular import kernels
 from tdlab.tabular.core import TabularAgent, TabularConfig
-from tdlab.tabular.utils import new_q_table, schedule_now
+from tdlab.tabular.engine import KernelAlgorithm
 from tdlab.validate import check_choice, check_unit_interval
 
+#: Trace kinds of Q(lambda) (and of SARSA(lambda), which also has "dutch").
 TRACE_KINDS = ("accumulating", "replacing")
+#: Codes of the trace kinds in the kernels.
+ACCUMULATING, REPLACING, DUTCH = 0, 1, 2
+_TRACE_CODE = {"accumulating": ACCUMULATING, "replacing": REPLACING, "dutch": DUTCH}
 
 
 @dataclasses.dataclass
@@ -46,80 +76,225 @@ class TraceControlConfig(TabularConfig):
     lam: float = 0.9
     trace: str = "accumulating"
 
+    #: The valid values of ``trace``.
+    traces: ClassVar[tuple[str, ...]] = TRACE_KINDS
+
     def __post_init__(self) -> None:
         super().__post_init__()
         self.lam = check_unit_interval("lam", self.lam)
-        self.trace = check_choice("trace", self.trace, TRACE_KINDS)
+        self.trace = check_choice("trace", self.trace, self.traces)
 
 
-class TraceControl:
-    """SARSA(lambda) or Watkins's Q(lambda), chosen by ``kind``."""
+@dataclasses.dataclass
+class SarsaLambdaConfig(TraceControlConfig):
+    """SARSA(lambda) (see :class:`TabularConfig` for the shared fields).
+
+    Attributes:
+        lam: trace decay lambda in [0, 1] (0 is one-step SARSA).
+        trace: ``"accumulating"`` (``z += 1``), ``"replacing"`` (``z = 1``) or
+            ``"dutch"`` (true online SARSA(lambda), S&B 12.8).
+    """
+
+    traces: ClassVar[tuple[str, ...]] = (*TRACE_KINDS, "dutch")
+
+
+class TraceKernelState(NamedTuple):
+    """The per-run state of SARSA(lambda) / Q(lambda) in the compiled engine.
+
+    ``Qf``, ``zf`` are flat ``(R, S A)`` views of ``Q`` and ``z`` (entry ``s A + a``).
+    """
+
+    sarsa: bool  # SARSA(lambda) (else Watkins's Q(lambda))
+    trace: int  # ACCUMULATING, REPLACING or DUTCH
+    lam: float
+    Q: np.ndarray  # (R, S, A)
+    Qf: np.ndarray  # (R, S*A) view of Q
+    zf: np.ndarray  # (R, S*A) view of the traces z
+    listed: np.ndarray  # (R, S*A) bool: the pair is in the run's list
+    pairs: np.ndarray  # (R, S*A) int64: flat indices of the listed pairs, in order of first visit
+    count: np.ndarray  # (R,) int64: length of each run's list
+    q_old: np.ndarray  # (R,) true online's Q_old
+    runs: np.ndarray  # arange(R)
+    greedy: np.ndarray  # scratch (R,)
+
+
+@njit(cache=True)
+def _start(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
+    kernels.select_epsilon_greedy(algo.Q, algo.Q, False, idx, states, eps, st, algo.greedy, out)
+
+
+@njit(cache=True)
+def _cut(algo, i):  # type: ignore[no-untyped-def]
+    # z of run i to exactly 0 (the listed entries are the only nonzero ones), list emptied.
+    for k in range(algo.count[i]):
+        p = algo.pairs[i, k]
+        algo.zf[i, p] = 0.0
+        algo.listed[i, p] = False
+    algo.count[i] = 0
+
+
+@njit(cache=True)
+def _visit(algo, i, p):  # type: ignore[no-untyped-def]
+    if not algo.listed[i, p]:
+        algo.listed[i, p] = True
+        algo.pairs[i, algo.count[i]] = p
+        algo.count[i] += 1
+
+
+@njit(cache=True)
+def _step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
+    Q, Qf, zf, pairs = algo.Q, algo.Qf, algo.zf, algo.pairs
+    A = Q.shape[2]
+    # A' first, for every run (the draws of one-step SARSA), from the table before the update.
+    kernels.select_epsilon_greedy(Q, Q, False, algo.runs, s2, eps, st, algo.greedy, a2)
+    decay = gamma * algo.lam
+    for i in range(Q.shape[0]):
+        if not active[i]:  # waits at the start of its next episode: z is 0, nothing to learn
+            continue
+        x, b = s2[i], a2[i]
+        if algo.sarsa:
+            boot = Q[i, x, b]
+            keep = decay != 0.0
+        else:
+            boot = -np.inf
+            for b2 in range(A):
+                boot = max(boot, Q[i, x, b2])
+            keep = decay != 0.0 and Q[i, x, b] >= boot  # A' ties with the best: greedy
+        live = 0.0 if term[i] else 1.0
+        p = s[i] * A + a[i]
+        q = Qf[i, p]
+        delta = r[i] + gamma * live * boot - q
+        _visit(algo, i, p)
+        n = algo.count[i]
+        if algo.trace == DUTCH:
+            # z <- gamma lambda z + (1 - alpha gamma lambda z(S,A)) e_SA, then
+            # Q += alpha (delta + Q - Q_old) z - alpha (Q - Q_old) e_SA.
+            z_sa = zf[i, p]
+            for k in range(n):
+                zf[i, pairs[i, k]] *= decay
+            zf[i, p] += 1.0 - alpha[i] * decay * z_sa
+            c1 = alpha[i] * (delta + q - algo.q_old[i])
+            for k in range(n):
+                j = pairs[i, k]
+                Qf[i, j] += c1 * zf[i, j]
+            Qf[i, p] -= alpha[i] * (q - algo.q_old[i])
+            algo.q_old[i] = live * boot
+            if decay == 0.0:  # every trace is exactly 0 again
+                _cut(algo, i)
+        else:
+            if algo.trace == ACCUMULATING:
+                zf[i, p] += 1.0
+            else:
+                zf[i, p] = 1.0
+            c0 = alpha[i] * delta
+            if keep:
+                for k in range(n):
+                    j = pairs[i, k]
+                    Qf[i, j] += c0 * zf[i, j]
+                    zf[i, j] *= decay
+            else:
+                for k in range(n):
+                    j = pairs[i, k]
+                    Qf[i, j] += c0 * zf[i, j]
+                _cut(algo, i)
+        if term[i]:  # a terminal state is worth 0 (matters when the model is unknown)
+            for b2 in range(A):
+                Q[i, x, b2] = 0.0
+
+
+@njit(cache=True)
+def _end(algo, idx, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
+    for j in range(idx.size):
+        _cut(algo, idx[j])
+        algo.q_old[idx[j]] = 0.0
+
+
+TraceKernelState.start_kernel = _start  # type: ignore[attr-defined]
+TraceKernelState.step_kernel = _step  # type: ignore[attr-defined]
+TraceKernelState.end_kernel = _end  # type: ignore[attr-defined]
+
+
+class TraceControl(KernelAlgorithm):
+    """SARSA(lambda) or Watkins's Q(lambda), chosen by ``kind``, run by the compiled engine.
+
+    Attributes:
+        Q: the action values, ``(R, S, A)``.
+        z: the eligibility traces, ``(R, S, A)`` (0 between episodes).
+    """
 
     KINDS = ("sarsa-lambda", "q-lambda")
 
     def __init__(self, kind: str, config: TraceControlConfig) -> None:
-        self.name = kind
-        self.config = config
-        self.alpha = parse_schedule(config.alpha, "alpha")
-        self.epsilon = parse_schedule(config.epsilon, "epsilon")
+        super().__init__(kind, config)
+        self.trace = _TRACE_CODE[config.trace]
 
-    def setup(self, agent: TabularAgent) -> None:
-        self.agent = agent
-        self.rng = agent.rng
-        self.gamma = agent.gamma
-        self.runs = np.arange(agent.runs)
-        self.Q = new_q_table(agent, self.config.q_init)
+    @property
+    def compiled(self) -> bool:  # type: ignore[override]
+        """Run the compiled loops, unless ``step`` was wrapped on the instance.
+
+        A wrapper (``tests/test_tabular.py`` records every step to replay the
+        book's pseudocode) must be called at every step, so then the agent runs
+        its generic Python loop, which calls ``self.step`` (the same kernels,
+        the same draws).
+        """
+        return "step" not in vars(self)
+
+    def allocate(self, agent: TabularAgent) -> None:
+        R, S, A = agent.runs, agent.num_states, agent.num_actions
+        self.Q = self.new_q(self.config.q_init)
         self.z = np.zeros_like(self.Q)
+        self._listed = np.zeros((R, S * A), dtype=bool)
+        self._pairs = np.zeros((R, S * A), dtype=np.int64)
+        self._count = np.zeros(R, dtype=np.int64)
+        self.q_old = np.zeros(R)
 
-    def current_epsilon(self) -> np.ndarray:
-        return schedule_now(self.epsilon, self.agent, self.config.schedule_unit)
+    def make_state(self) -> TraceKernelState:
+        R = self.runs.size
+        return TraceKernelState(
+            self.name == "sarsa-lambda",
+            self.trace,
+            float(self.config.lam),
+            self.Q,
+            self.Q.reshape(R, -1),
+            self.z.reshape(R, -1),
+            self._listed,
+            self._pairs,
+            self._count,
+            self.q_old,
+            self.runs,
+            np.zeros(R, dtype=np.int64),
+        )
 
-    def start(self, idx: np.ndarray, s: np.ndarray) -> np.ndarray:
-        return epsilon_greedy(self.Q[idx, s], self.current_epsilon()[idx], self.rng)
-
-    def step(self, s, a, r, s2, terminated, truncated, active) -> np.ndarray:
-        runs, Q, z = self.runs, self.Q, self.z
-        alpha = schedule_now(self.alpha, self.agent, self.config.schedule_unit) * active
-        q2 = Q[runs, s2]
-        a2 = epsilon_greedy(q2, self.current_epsilon(), self.rng)
-        if self.name == "sarsa-lambda":
-            boot = q2[runs, a2]
-        else:
-            boot = row_max(q2)
-            greedy_next = q2[runs, a2] >= boot
-        delta = r + self.gamma * np.where(terminated, 0.0, boot) - Q[runs, s, a]
-        if self.config.trace == "accumulating":
-            z[runs, s, a] += 1.0
-        else:
-            z[runs, s, a] = 1.0
-        Q += (alpha * delta)[:, None, None] * z
-        decay = self.gamma * self.config.lam
-        if self.name == "sarsa-lambda":
-            z *= decay
-        else:
-            z *= np.where(greedy_next, decay, 0.0)[:, None, None]
-        if not active.all():  # runs at their episode target wait at the start of an episode
-            z[~active] = 0.0
-        if terminated.any():  # a terminal state is worth 0 (matters when the model is unknown)
-            Q[runs[terminated], s2[terminated]] = 0.0
-        return a2
-
-    def end(self, idx: np.ndarray) -> None:
-        self.z[idx] = 0.0
-
+    # -- tables ------------------------------------------------------------------
     def greedy_q(self) -> np.ndarray:
         return self.Q
 
     def tables(self) -> dict[str, np.ndarray]:
-        return {"Q": self.Q, "z": self.z}
+        out = {"Q": self.Q, "z": self.z}
+        if self.trace == DUTCH:
+            out["q_old"] = self.q_old
+        return out
 
     def load_tables(self, d: dict[str, Any]) -> None:
+        """Restore :meth:`tables` in place; the lists of visited pairs are rebuilt from ``z``.
+
+        The nonzero traces are the listed pairs (a listed pair whose trace
+        underflowed to 0 changes nothing), and the order of a list does not
+        change any result, so the rebuilt lists continue exactly.
+        """
         self.Q[...] = d["Q"]
         self.z[...] = d["z"]
+        self.q_old[...] = d["q_old"] if "q_old" in d else 0.0
+        zf = self.z.reshape(self.runs.size, -1)
+        np.not_equal(zf, 0.0, out=self._listed)
+        for i in range(self.runs.size):
+            nz = np.flatnonzero(self._listed[i])
+            self._pairs[i, : nz.size] = nz
+            self._count[i] = nz.size
 
 
 def config_class(name: str) -> type:
-    return TraceControlConfig
+    return SarsaLambdaConfig if name == "sarsa-lambda" else TraceControlConfig
 
 
 def build(
