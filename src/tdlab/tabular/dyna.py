@@ -5,35 +5,46 @@ Every real step of every run does, as in the book's tabular Dyna-Q:
 (d) direct RL: ``Q(S, A) += alpha [R + gamma max_a Q(S', a) - Q(S, A)]``;
 (e) model learning: ``Model(S, A) <- (R, S')``, a deterministic model
     (the last outcome seen), kept per run as ``(R, S, A)`` arrays of next
-    states, rewards, whether ``S'`` was terminal, and a seen mask;
+    states, rewards, whether ``S'`` was not terminal, and a seen mask;
 (f) planning, ``planning_steps`` times: a random previously observed state
     ``S``, a random action previously taken in ``S``, and the same Q-learning
     update on the model's ``(R, S')``;
 
 and only then picks the next action, epsilon-greedy on the table planning left.
 
-Implementation details that matter: each planning step is one vectorized
-update over the runs (a Python loop over the ``planning_steps``, never over
-runs); the observed states and, per state, the observed actions are kept in
-insertion-ordered lists, so sampling them uniformly is two integer draws per
-run; a truncated transition (a TimeLimit) is stored as non-terminal, so
-planning bootstraps from it as direct RL does. ``planning_steps = 0`` is
-Q-learning exactly (the same actions and tables as ``q-learning`` for a seed).
-In a stochastic env the model holds the last outcome seen, as the book's
-algorithm does (it assumes a deterministic env).
+Implementation details that matter:
+
+* the whole step is one compiled kernel (:func:`_step`, run by the engine of
+  :mod:`tdlab.tabular.engine`): on an env that publishes its model one call
+  advances all runs by a chunk of real steps, planning included;
+* the observed states and, per state, the observed actions are kept in
+  insertion-ordered lists, so a uniform planning sample is two integer draws;
+* the draw order of one step, all from the agent's RNG: for each active run in
+  run order, its ``planning_steps`` samples (``integers(n_states)`` for the
+  state, then ``integers(n_actions[S])`` for the action, each followed by its
+  update); then the epsilon-greedy next actions of all runs
+  (:func:`tdlab.tabular.kernels.select_epsilon_greedy`). A count of one draws
+  nothing (NumPy's ``integers(0, 1)`` does not either);
+* a truncated transition (a TimeLimit) is stored as non-terminal, so planning
+  bootstraps from it as direct RL does;
+* ``planning_steps = 0`` is Q-learning exactly (the same actions and tables as
+  ``q-learning`` for a seed);
+* in a stochastic env the model holds the last outcome seen, as the book's
+  algorithm does (it assumes a deterministic env).
 """
 
 from __future__ import annotations
 
 import dataclasses
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
+from numba import njit
 
 from tdlab.errors import ConfigError
-from tdlab.explore import epsilon_greedy, parse_schedule, row_max
+from tdlab.tabular import kernels
 from tdlab.tabular.core import TabularAgent, TabularConfig
-from tdlab.tabular.utils import new_q_table, schedule_now
+from tdlab.tabular.engine import KernelAlgorithm
 
 
 @dataclasses.dataclass
@@ -55,92 +66,130 @@ class DynaQConfig(TabularConfig):
         self.planning_steps = int(n)
 
 
-class DynaQ:
-    """Tabular Dyna-Q with a deterministic learned model per run."""
+class DynaKernelState(NamedTuple):
+    """The per-run state of Dyna-Q in the compiled engine (every array has the run axis first)."""
 
-    name = "dyna-q"
+    planning_steps: int
+    Q: np.ndarray  # (R, S, A)
+    model_next: np.ndarray  # (R, S, A) int64: S' last seen after (S, A)
+    model_reward: np.ndarray  # (R, S, A): R last seen
+    model_live: np.ndarray  # (R, S, A): 1.0 where that S' was not terminal
+    seen: np.ndarray  # (R, S, A) bool
+    states_seen: np.ndarray  # (R, S) int64: observed states in order of first visit
+    n_states: np.ndarray  # (R,) int64: length of that list
+    actions_seen: np.ndarray  # (R, S, A) int64: per state, the actions taken in order
+    n_actions: np.ndarray  # (R, S) int64
+    runs: np.ndarray  # arange(R)
+    greedy: np.ndarray  # scratch (R,)
+
+
+@njit(cache=True)
+def _q_update(Q, i, x, b, r, x2, live, alpha, gamma):  # type: ignore[no-untyped-def]
+    # Q-learning on run i's table; the target written as td_step writes it, so that
+    # planning_steps = 0 is q-learning bit for bit.
+    A = Q.shape[2]
+    m = -np.inf
+    for c in range(A):
+        if Q[i, x2, c] > m:
+            m = Q[i, x2, c]
+    target = r + gamma * live * m
+    Q[i, x, b] += alpha * (target - Q[i, x, b])
+
+
+@njit(cache=True)
+def _start(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
+    Q = algo.Q
+    kernels.select_epsilon_greedy(Q, Q, False, idx, states, eps, st, algo.greedy, out)
+
+
+@njit(cache=True)
+def _step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
+    Q = algo.Q
+    for i in range(s.size):
+        if not active[i]:
+            continue
+        x, b = s[i], a[i]
+        live = 0.0 if term[i] else 1.0
+        # (d) direct RL
+        _q_update(Q, i, x, b, r[i], s2[i], live, alpha[i], gamma)
+        # (e) model learning: first visits join the lists planning samples from
+        if algo.n_actions[i, x] == 0:
+            algo.states_seen[i, algo.n_states[i]] = x
+            algo.n_states[i] += 1
+        if not algo.seen[i, x, b]:
+            algo.actions_seen[i, x, algo.n_actions[i, x]] = b
+            algo.n_actions[i, x] += 1
+            algo.seen[i, x, b] = True
+        algo.model_next[i, x, b] = s2[i]
+        algo.model_reward[i, x, b] = r[i]
+        algo.model_live[i, x, b] = live
+        # (f) planning: uniform over observed states, then over the actions taken there
+        for _ in range(algo.planning_steps):
+            # (kernels.integers types as float64 in numba: its two returns unify so)
+            ps = algo.states_seen[i, np.int64(kernels.integers(st, algo.n_states[i]))]
+            pa = algo.actions_seen[i, ps, np.int64(kernels.integers(st, algo.n_actions[i, ps]))]
+            _q_update(
+                Q,
+                i,
+                ps,
+                pa,
+                algo.model_reward[i, ps, pa],
+                algo.model_next[i, ps, pa],
+                algo.model_live[i, ps, pa],
+                alpha[i],
+                gamma,
+            )
+    kernels.select_epsilon_greedy(Q, Q, False, algo.runs, s2, eps, st, algo.greedy, a2)
+
+
+DynaKernelState.start_kernel = _start  # type: ignore[attr-defined]
+DynaKernelState.step_kernel = _step  # type: ignore[attr-defined]
+
+
+class DynaQ(KernelAlgorithm):
+    """Tabular Dyna-Q with a deterministic learned model per run, run by the compiled engine.
+
+    Attributes:
+        Q: action values, ``(R, S, A)``.
+        model_next, model_reward, model_live, seen: the learned model, ``(R, S, A)``.
+        states_seen, n_states, actions_seen, n_actions: the observed states and
+            per-state actions planning samples from (the first ``n_states[r]``
+            entries of ``states_seen[r]``, the first ``n_actions[r, s]`` of
+            ``actions_seen[r, s]``).
+    """
 
     def __init__(self, config: DynaQConfig) -> None:
-        self.config = config
-        self.alpha = parse_schedule(config.alpha, "alpha")
-        self.epsilon = parse_schedule(config.epsilon, "epsilon")
+        super().__init__("dyna-q", config)
 
-    def setup(self, agent: TabularAgent) -> None:
-        self.agent = agent
-        self.rng = agent.rng
-        self.gamma = agent.gamma
+    def allocate(self, agent: TabularAgent) -> None:
         R, S, A = agent.runs, agent.num_states, agent.num_actions
-        self.runs = np.arange(R)
-        self.Q = new_q_table(agent, self.config.q_init)
-        # The learned model.
+        self.Q = self.new_q(self.config.q_init)
         self.model_next = np.zeros((R, S, A), dtype=np.int64)
         self.model_reward = np.zeros((R, S, A))
-        self.model_live = np.zeros((R, S, A))  # 1 where S' was not terminal
+        self.model_live = np.zeros((R, S, A))
         self.seen = np.zeros((R, S, A), dtype=bool)
-        # Insertion-ordered lists of observed states and, per state, of actions.
         self.states_seen = np.zeros((R, S), dtype=np.int64)
         self.n_states = np.zeros(R, dtype=np.int64)
         self.actions_seen = np.zeros((R, S, A), dtype=np.int64)
         self.n_actions = np.zeros((R, S), dtype=np.int64)
 
-    def current_epsilon(self) -> np.ndarray:
-        return schedule_now(self.epsilon, self.agent, self.config.schedule_unit)
+    def make_state(self) -> DynaKernelState:
+        return DynaKernelState(
+            self.config.planning_steps,
+            self.Q,
+            self.model_next,
+            self.model_reward,
+            self.model_live,
+            self.seen,
+            self.states_seen,
+            self.n_states,
+            self.actions_seen,
+            self.n_actions,
+            self.runs,
+            np.zeros(self.runs.size, dtype=np.int64),
+        )
 
-    def start(self, idx: np.ndarray, s: np.ndarray) -> np.ndarray:
-        return epsilon_greedy(self.Q[idx, s], self.current_epsilon()[idx], self.rng)
-
-    def _q_update(self, rows, s, a, r, s2, live, alpha) -> None:
-        Q = self.Q
-        target = r + self.gamma * live * row_max(Q[rows, s2])
-        Q[rows, s, a] += alpha * (target - Q[rows, s, a])
-
-    def step(self, s, a, r, s2, terminated, truncated, active) -> np.ndarray:
-        runs = self.runs
-        alpha = schedule_now(self.alpha, self.agent, self.config.schedule_unit) * active
-        live = (~terminated).astype(float)
-        # (d) direct RL
-        self._q_update(runs, s, a, r, s2, live, alpha)
-        if terminated.any():
-            self.Q[runs[terminated], s2[terminated]] = 0.0
-        # (e) model learning, for the runs still learning
-        rows, ss, aa = runs[active], s[active], a[active]
-        if rows.size:
-            self._remember(rows, ss, aa)
-            self.model_next[rows, ss, aa] = s2[active]
-            self.model_reward[rows, ss, aa] = r[active]
-            self.model_live[rows, ss, aa] = live[active]
-            # (f) planning
-            for _ in range(self.config.planning_steps):
-                ps = self.states_seen[rows, self.rng.integers(0, self.n_states[rows])]
-                pa = self.actions_seen[rows, ps, self.rng.integers(0, self.n_actions[rows, ps])]
-                self._q_update(
-                    rows,
-                    ps,
-                    pa,
-                    self.model_reward[rows, ps, pa],
-                    self.model_next[rows, ps, pa],
-                    self.model_live[rows, ps, pa],
-                    alpha[rows],
-                )
-        return epsilon_greedy(self.Q[runs, s2], self.current_epsilon(), self.rng)
-
-    def _remember(self, rows: np.ndarray, s: np.ndarray, a: np.ndarray) -> None:
-        """Add first-time states and state-action pairs to the observed lists."""
-        new_s = self.n_actions[rows, s] == 0
-        if new_s.any():
-            r_new, s_new = rows[new_s], s[new_s]
-            self.states_seen[r_new, self.n_states[r_new]] = s_new
-            self.n_states[r_new] += 1
-        new_sa = ~self.seen[rows, s, a]
-        if new_sa.any():
-            r_new, s_new, a_new = rows[new_sa], s[new_sa], a[new_sa]
-            self.actions_seen[r_new, s_new, self.n_actions[r_new, s_new]] = a_new
-            self.n_actions[r_new, s_new] += 1
-            self.seen[r_new, s_new, a_new] = True
-
-    def end(self, idx: np.ndarray) -> None:
-        return None
-
+    # -- tables ------------------------------------------------------------------
     def greedy_q(self) -> np.ndarray:
         return self.Q
 
@@ -158,6 +207,7 @@ class DynaQ:
         }
 
     def load_tables(self, d: dict[str, Any]) -> None:
+        # In place: the kernel state holds these very arrays.
         for key, arr in self.tables().items():
             arr[...] = d[key]
 

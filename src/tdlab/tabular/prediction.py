@@ -17,9 +17,25 @@ Sutton & Barto (2018):
     reproduces the online lambda-return algorithm exactly.
 
 The policy (config ``policy``) is ``"uniform"`` (every action equally likely),
-an ``(S, A)`` table of probabilities, or an ``(S,)`` list of actions. Every
-update is one numpy expression over the ``R`` runs; terminal states are never
-bootstrapped from, truncated ones (a TimeLimit) are.
+an ``(S, A)`` table of probabilities, or an ``(S,)`` list of actions; terminal
+states are never bootstrapped from, truncated ones (a TimeLimit) are.
+
+Implementation details that matter:
+
+* the step loop is compiled (the engine of :mod:`tdlab.tabular.engine`, the
+  kernels :func:`_step` / :func:`_end` here): on an env that publishes its model
+  one kernel call advances all ``R`` runs by a chunk of steps;
+* the policy is sampled by inverse CDF on its running sums (:func:`sample_action`):
+  per step, after the runs' updates, one uniform of the agent's RNG per run in
+  run order; per new episode one per starting run. These are the draws of
+  :meth:`FixedPolicy.sample`, so the three methods draw the same actions for a
+  seed, and Monte Carlo prediction's numpy path draws them too;
+* n-step TD keeps each run's last ``n + 1`` states and rewards in a circular
+  buffer indexed by the episode's step modulo ``n + 1``; when an episode ends
+  the pending updates are made in increasing ``tau``, each reading the table
+  the previous one left, as in the book's loop;
+* the traces are reset when an episode ends (terminated or truncated); a
+  step of TD(lambda) costs ``O(S)`` per run (the decay of ``z`` and ``V += c z``).
 
 ``greedy_q()`` of a prediction agent is the one-step lookahead
 ``r(s, a) + gamma sum_s' P(s'|s, a) V(s')`` when the env publishes its model
@@ -39,15 +55,16 @@ with epsilon 0, i.e. greedy; to follow the evaluated policy use :meth:`FixedPoli
 from __future__ import annotations
 
 import dataclasses
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
+from numba import njit
 
 from tdlab.errors import ConfigError
-from tdlab.explore import parse_schedule, sample_categorical
+from tdlab.explore import sample_categorical
+from tdlab.tabular import kernels
 from tdlab.tabular.core import TabularAgent, check_schedule_unit, check_step_size
-from tdlab.tabular.nstep import NStepBuffer
-from tdlab.tabular.utils import new_v_table, schedule_now
+from tdlab.tabular.engine import KernelAlgorithm
 from tdlab.validate import (
     check_choice,
     check_finite,
@@ -200,95 +217,209 @@ class TDLambdaConfig(PredictionConfig):
         self.trace = check_choice("trace", self.trace, TRACE_KINDS)
 
 
+# ---------------------------------------------------------------------- the kernels
+#: Codes of the prediction kinds and trace kinds in the kernels.
+TD0, NSTEP_TD, TD_LAMBDA = 0, 1, 2
+ACCUMULATING, REPLACING, TRUE_ONLINE = 0, 1, 2
+_KIND_CODE = {"td0": TD0, "n-step-td": NSTEP_TD, "td-lambda": TD_LAMBDA}
+_TRACE_CODE = {"accumulating": ACCUMULATING, "replacing": REPLACING, "true-online": TRUE_ONLINE}
+
+
+def policy_cdf(probs: np.ndarray) -> np.ndarray:
+    """The running sums of an ``(S, A)`` policy table along its actions, for :func:`sample_action`.
+
+    ``np.cumsum``, so a kernel searching them finds exactly the actions
+    :func:`tdlab.explore.sample_categorical` draws from the same uniforms.
+    """
+    return np.ascontiguousarray(np.cumsum(np.asarray(probs, dtype=np.float64), axis=1))
+
+
+@njit(cache=True)
+def sample_action(cdf: np.ndarray, x: int, st: np.ndarray) -> int:
+    """One action from ``pi(.|x)`` given by ``cdf = policy_cdf(probs)``: one uniform from ``st``.
+
+    Inverse CDF as :func:`tdlab.explore.sample_categorical`: with ``u`` uniform
+    in ``[0, cdf[x, -1])``, the number of running sums ``<= u`` (at most ``A - 1``).
+    """
+    A = cdf.shape[1]
+    u = kernels.random(st) * cdf[x, A - 1]
+    k = 0
+    for b in range(A):
+        k += cdf[x, b] <= u
+    return min(k, A - 1)
+
+
+class PredictionKernelState(NamedTuple):
+    """The per-run state of TD(0), n-step TD and TD(lambda) in the compiled engine."""
+
+    kind: int  # TD0, NSTEP_TD or TD_LAMBDA
+    trace: int  # ACCUMULATING, REPLACING or TRUE_ONLINE (td-lambda)
+    n: int  # n-step TD's n (1 otherwise)
+    lam: float  # td-lambda's lambda (0 otherwise)
+    V: np.ndarray  # (R, S)
+    cdf: np.ndarray  # (S, A) running sums of the evaluated policy (policy_cdf)
+    buf_S: np.ndarray  # (R, n + 1) n-step buffer: S_t at slot t % (n + 1)
+    buf_A: np.ndarray  # (R, n + 1) A_t at slot t % (n + 1)
+    buf_R: np.ndarray  # (R, n + 1) R_{t+1} at slot (t + 1) % (n + 1)
+    buf_t: np.ndarray  # (R,) steps of each run's current episode
+    z: np.ndarray  # (R, S) eligibility traces (td-lambda; (R, 0) otherwise)
+    v_old: np.ndarray  # (R,) true online's V(S') of the last step
+
+
+@njit(cache=True)
+def _start(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
+    for j in range(idx.size):
+        out[idx[j]] = sample_action(algo.cdf, states[j], st)
+
+
+@njit(cache=True)
+def _nstep_update(algo, i, tau, count, boot, x2, alpha, gamma):  # type: ignore[no-untyped-def]
+    # V(S_tau) toward sum_{k < count} gamma^k R_{tau+1+k} (+ gamma^count V(x2) where boot,
+    # read now: an earlier update of this step may have moved it).
+    size = algo.buf_S.shape[1]
+    G = 0.0
+    for k in range(count):
+        G += gamma**k * algo.buf_R[i, (tau + 1 + k) % size]
+    G += gamma**count * (algo.V[i, x2] if boot else 0.0)
+    x = algo.buf_S[i, tau % size]
+    algo.V[i, x] += alpha * (G - algo.V[i, x])
+
+
+@njit(cache=True)
+def _step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
+    V = algo.V
+    S = V.shape[1]
+    for i in range(s.size):
+        if not active[i]:
+            continue
+        x = s[i]
+        v2 = 0.0 if term[i] else V[i, s2[i]]
+        if algo.kind == TD0:
+            target = r[i] + gamma * v2
+            V[i, x] += alpha[i] * (target - V[i, x])
+        elif algo.kind == NSTEP_TD:
+            n, size = algo.n, algo.buf_S.shape[1]
+            t = algo.buf_t[i]
+            algo.buf_S[i, t % size] = x
+            algo.buf_A[i, t % size] = a[i]
+            algo.buf_R[i, (t + 1) % size] = r[i]
+            T = algo.buf_t[i] = t + 1
+            # The update whose n-th reward just arrived, then at the end of an
+            # episode the shorter pending ones, in increasing tau (the book's order).
+            if T >= n:
+                _nstep_update(algo, i, T - n, n, not term[i], s2[i], alpha[i], gamma)
+            if term[i] or trunc[i]:
+                for count in range(n - 1, 0, -1):
+                    if T >= count:
+                        _nstep_update(algo, i, T - count, count, trunc[i], s2[i], alpha[i], gamma)
+        else:
+            z, gl = algo.z, gamma * algo.lam
+            v = V[i, x]
+            delta = r[i] + gamma * v2 - v
+            if algo.trace == TRUE_ONLINE:
+                zs = z[i, x]  # z(S) before the decay
+                for y in range(S):
+                    z[i, y] *= gl
+                z[i, x] += 1.0 - alpha[i] * gl * zs
+                c = alpha[i] * (delta + v - algo.v_old[i])
+                for y in range(S):
+                    V[i, y] += c * z[i, y]
+                V[i, x] -= alpha[i] * (v - algo.v_old[i])
+                algo.v_old[i] = v2
+            else:
+                for y in range(S):
+                    z[i, y] *= gl
+                if algo.trace == ACCUMULATING:
+                    z[i, x] += 1.0
+                else:
+                    z[i, x] = 1.0
+                c = alpha[i] * delta
+                for y in range(S):
+                    V[i, y] += c * z[i, y]
+        if term[i]:  # a terminal state is worth 0 (matters when the model is unknown)
+            V[i, s2[i]] = 0.0
+    for i in range(s.size):
+        a2[i] = sample_action(algo.cdf, s2[i], st)
+
+
+@njit(cache=True)
+def _end(algo, idx, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
+    for j in range(idx.size):
+        i = idx[j]
+        if algo.kind == NSTEP_TD:
+            algo.buf_t[i] = 0
+        elif algo.kind == TD_LAMBDA:
+            for y in range(algo.z.shape[1]):
+                algo.z[i, y] = 0.0
+            algo.v_old[i] = 0.0
+
+
+PredictionKernelState.start_kernel = _start  # type: ignore[attr-defined]
+PredictionKernelState.step_kernel = _step  # type: ignore[attr-defined]
+PredictionKernelState.end_kernel = _end  # type: ignore[attr-defined]
+
+
 # ---------------------------------------------------------------------- the learner
-class TDPrediction:
-    """TD(0), n-step TD and TD(lambda), chosen by ``kind``."""
+class TDPrediction(KernelAlgorithm):
+    """TD(0), n-step TD and TD(lambda), chosen by ``kind``, run by the compiled engine.
+
+    One step of all runs is :func:`_step`: each active run's update, then one
+    action per run (all runs, in run order) drawn from the policy in ``S'``
+    with one uniform of the agent's RNG (:func:`sample_action`); a new
+    episode's first action is one uniform per starting run. These are the
+    draws of :meth:`FixedPolicy.sample`, so a seed gives the numbers it gave
+    before the kernels. n-step TD keeps its last ``n + 1`` states and rewards
+    per run in a circular buffer of its own (``buf_*``).
+
+    Attributes:
+        V: the learned values, ``(R, S)`` (also :meth:`values`).
+        policy: the evaluated :class:`FixedPolicy` (``policy.probs``, ``(S, A)``).
+        z, v_old: td-lambda's traces ``(R, S)`` and true online's last ``V(S')``.
+    """
 
     KINDS = ("td0", "n-step-td", "td-lambda")
 
     def __init__(self, kind: str, config: PredictionConfig) -> None:
-        self.name = kind
-        self.config = config
-        self.alpha = parse_schedule(config.alpha, "alpha")
+        super().__init__(kind, config)
         # Fields of the subclass configs (NStepTDConfig, TDLambdaConfig) where they apply.
         self.n = int(getattr(config, "n", 1))
         self.lam = float(getattr(config, "lam", 0.0))
         self.trace = str(getattr(config, "trace", "accumulating"))
 
-    def setup(self, agent: TabularAgent) -> None:
-        self.agent = agent
-        self.gamma = agent.gamma
-        self.runs = np.arange(agent.runs)
+    @property
+    def compiled(self) -> bool:  # type: ignore[override]
+        # A step wrapped on the instance (tests record every transition that way)
+        # must be called, and only the generic Python loop calls it.
+        return "step" not in vars(self)
+
+    def allocate(self, agent: TabularAgent) -> None:
+        R, S = agent.runs, agent.num_states
         self.policy = FixedPolicy(self.config.policy, agent)
-        self.V = new_v_table(agent, self.config.v_init)
-        if self.name == "n-step-td":
-            self.buf = NStepBuffer(agent.runs, self.n)
-        if self.name == "td-lambda":
-            self.z = np.zeros((agent.runs, agent.num_states))
-            self.v_old = np.zeros(agent.runs)  # V(S) of the last step (true online)
+        self.cdf = policy_cdf(self.policy.probs)
+        self.V = self.new_v(self.config.v_init)
+        size = self.n + 1 if self.name == "n-step-td" else 1
+        self.buf_S = np.zeros((R, size), dtype=np.int64)
+        self.buf_A = np.zeros((R, size), dtype=np.int64)
+        self.buf_R = np.zeros((R, size))
+        self.buf_t = np.zeros(R, dtype=np.int64)
+        self.z = np.zeros((R, S if self.name == "td-lambda" else 0))
+        self.v_old = np.zeros(R)
 
-    def start(self, idx: np.ndarray, s: np.ndarray) -> np.ndarray:
-        return self.policy.sample(s)
-
-    def step(self, s, a, r, s2, terminated, truncated, active) -> np.ndarray:
-        alpha = schedule_now(self.alpha, self.agent, self.config.schedule_unit) * active
-        if self.name == "td0":
-            self._td0(s, r, s2, terminated, alpha)
-        elif self.name == "n-step-td":
-            self._nstep(s, a, r, s2, terminated, truncated, active, alpha)
-        else:
-            self._lambda(s, r, s2, terminated, active, alpha)
-        if terminated.any():  # a terminal state is worth 0 (matters when the model is unknown)
-            self.V[self.runs[terminated], s2[terminated]] = 0.0
-        return self.policy.sample(s2)
-
-    def _td0(self, s, r, s2, terminated, alpha) -> None:
-        runs, V = self.runs, self.V
-        target = r + self.gamma * np.where(terminated, 0.0, V[runs, s2])
-        V[runs, s] += alpha * (target - V[runs, s])
-
-    def _nstep(self, s, a, r, s2, terminated, truncated, active, alpha) -> None:
-        g, V, buf = self.gamma, self.V, self.buf
-        buf.push(s, a, r, active)
-        for rows, tau, count, boot in buf.due(terminated, truncated, active):
-            G = buf.reward_sum(rows, tau, count, g) + g**count * np.where(
-                boot, V[rows, s2[rows]], 0.0
-            )
-            st, _ = buf.state_action(rows, tau)
-            V[rows, st] += alpha[rows] * (G - V[rows, st])
-
-    def _lambda(self, s, r, s2, terminated, active, alpha) -> None:
-        runs, V, z = self.runs, self.V, self.z
-        gl = self.gamma * self.lam
-        v = V[runs, s]
-        v2 = np.where(terminated, 0.0, V[runs, s2])
-        delta = r + self.gamma * v2 - v
-        kind = self.trace
-        if kind == "true-online":
-            zs = z[runs, s]  # z(S) before the decay
-            z *= gl
-            z[runs, s] += 1.0 - alpha * gl * zs
-            V += (alpha * (delta + v - self.v_old))[:, None] * z
-            V[runs, s] -= alpha * (v - self.v_old)
-            self.v_old = v2
-        else:
-            z *= gl
-            if kind == "accumulating":
-                z[runs, s] += 1.0
-            else:
-                z[runs, s] = 1.0
-            V += (alpha * delta)[:, None] * z
-        waiting = ~active  # runs at their episode target wait at the start of an episode
-        if waiting.any():
-            z[waiting] = 0.0
-            self.v_old[waiting] = 0.0
-
-    def end(self, idx: np.ndarray) -> None:
-        if self.name == "n-step-td":
-            self.buf.reset(idx)
-        elif self.name == "td-lambda":
-            self.z[idx] = 0.0
-            self.v_old[idx] = 0.0
+    def make_state(self) -> PredictionKernelState:
+        return PredictionKernelState(
+            _KIND_CODE[self.name],
+            _TRACE_CODE[self.trace],
+            self.n,
+            self.lam,
+            self.V,
+            self.cdf,
+            self.buf_S,
+            self.buf_A,
+            self.buf_R,
+            self.buf_t,
+            self.z,
+            self.v_old,
+        )
 
     # -- tables ------------------------------------------------------------------
     def values(self) -> np.ndarray:
@@ -300,19 +431,23 @@ class TDPrediction:
 
     def tables(self) -> dict[str, np.ndarray]:
         out = {"V": self.V}
-        if self.name == "n-step-td":
-            out.update(self.buf.tables())
+        if self.name == "n-step-td":  # the keys of the checkpoints before the kernels
+            out.update(
+                {
+                    "nstep_S": self.buf_S,
+                    "nstep_A": self.buf_A,
+                    "nstep_R": self.buf_R,
+                    "nstep_t": self.buf_t,
+                }
+            )
         if self.name == "td-lambda":
             out.update({"z": self.z, "v_old": self.v_old})
         return out
 
     def load_tables(self, d: dict[str, Any]) -> None:
-        self.V[...] = d["V"]
-        if self.name == "n-step-td":
-            self.buf.load_tables(d)
-        if self.name == "td-lambda":
-            self.z[...] = d["z"]
-            self.v_old[...] = d["v_old"]
+        # In place: the kernel state holds these very arrays.
+        for key, arr in self.tables().items():
+            arr[...] = d[key]
 
 
 def config_class(name: str) -> type:
