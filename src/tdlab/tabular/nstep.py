@@ -11,28 +11,45 @@ Implementation details that matter:
 
 * every run keeps its last ``n + 1`` states, actions and rewards in a circular
   buffer (:class:`NStepBuffer`), indexed by the time step modulo ``n + 1``;
-  the update of each step is one gather over the runs;
 * at the end of an episode the ``n - 1`` pending updates are made at once, in
   the book's order (increasing ``tau``, each reading the table as the previous
   one left it): after a terminal state with no bootstrap (the returns just get
   shorter), after a truncation (a TimeLimit, not part of the MDP) bootstrapping
   from ``Q(S_T, A_T)`` with ``A_T`` drawn from the policy in the last state;
-* ``A_{t+1}`` is chosen before the update of step ``t`` (the book's order), so
-  the update uses the table the action was chosen from;
-* ``n = 1`` is one-step SARSA.
+* ``A_{t+1}`` is chosen (every run, random tie-breaking) before the update of
+  step ``t`` (the book's order), so the update uses the table the action was
+  chosen from; the draws are one-step SARSA's, so ``n = 1`` gives SARSA's
+  tables bit for bit;
+* the step loop is compiled (:mod:`tdlab.tabular.kernels`, the engine of
+  :mod:`tdlab.tabular.engine`): on an env that publishes its model one kernel
+  call advances all ``R`` runs by a chunk of steps.
+
+The buffer's layout, for compiled kernels (n-step TD uses the same): four
+arrays of one :class:`NStepBuffer`, ``S`` and ``A`` (int64, ``(R, n + 1)``),
+``R`` (float64, ``(R, n + 1)``) and ``t`` (int64, ``(R,)``, the steps of each
+run's current episode). ``S_t`` and ``A_t`` live at slot ``t % (n + 1)``,
+``R_{t+1}`` at slot ``(t + 1) % (n + 1)``. A kernel's step does, per active
+run ``i``: ``T = buffer_push(S, A, R, t, i, s, a, r)`` (now ``t[i] = T``); if
+``T >= n`` the update of ``tau = T - n`` (``n`` rewards, bootstrap unless the
+state reached is terminal); then, if the episode ended, those of ``tau = T -
+count`` for ``count = n - 1, ..., 1`` where ``T >= count`` (bootstrap only after
+a truncation), each with :func:`buffer_return` for the rewards and the slot
+``tau % (n + 1)`` for ``S_tau``, ``A_tau``. The episode's end sets ``t[i] = 0``.
+All four arrays are updated in place (a kernel state may hold them).
 """
 
 from __future__ import annotations
 
 import dataclasses
 from collections.abc import Iterator
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
+from numba import njit
 
-from tdlab.explore import epsilon_greedy, parse_schedule
+from tdlab.tabular import kernels
 from tdlab.tabular.core import TabularAgent, TabularConfig
-from tdlab.tabular.utils import new_q_table, schedule_now
+from tdlab.tabular.engine import KernelAlgorithm
 from tdlab.validate import check_positive_int
 
 
@@ -40,7 +57,9 @@ class NStepBuffer:
     """The last ``n + 1`` states, actions and rewards of every run, circular.
 
     ``S_t`` and ``A_t`` live at slot ``t % (n + 1)``, ``R_{t+1}`` at slot
-    ``(t + 1) % (n + 1)``; ``t`` counts the steps of each run's current episode.
+    ``(t + 1) % (n + 1)``; ``t`` counts the steps of each run's current
+    episode. The methods are the numpy side; compiled kernels use the arrays
+    with :func:`buffer_push` and :func:`buffer_return` (see the module docstring).
 
     Args:
         runs: number of runs ``R``.
@@ -117,12 +136,38 @@ class NStepBuffer:
         }
 
     def load_tables(self, d: dict[str, Any], prefix: str = "nstep_") -> None:
+        """Restore :meth:`tables` in place (kernel states hold these arrays)."""
         self.S[...] = d[f"{prefix}S"]
         self.A[...] = d[f"{prefix}A"]
         self.R[...] = d[f"{prefix}R"]
-        self.t = np.asarray(d[f"{prefix}t"], dtype=np.int64).copy()
+        self.t[...] = d[f"{prefix}t"]
 
 
+# ---------------------------------------------------------------------- the buffer in kernels
+@njit(cache=True)
+def buffer_push(S, A, Rw, t, i, s, a, r):  # type: ignore[no-untyped-def]
+    """Store ``S_t = s``, ``A_t = a`` and ``R_{t+1} = r`` of run ``i``; returns its new ``t``."""
+    size = S.shape[1]
+    T = t[i]
+    S[i, T % size] = s
+    A[i, T % size] = a
+    Rw[i, (T + 1) % size] = r
+    t[i] = T + 1
+    return T + 1
+
+
+@njit(cache=True)
+def buffer_return(Rw, i, tau, count, gamma):  # type: ignore[no-untyped-def]
+    """``(sum_{k < count} gamma^k R_{tau+1+k}, gamma^count)`` of run ``i`` (``count <= n``)."""
+    size = Rw.shape[1]
+    g, G = 1.0, 0.0
+    for k in range(count):
+        G += g * Rw[i, (tau + 1 + k) % size]
+        g *= gamma
+    return G, g
+
+
+# ---------------------------------------------------------------------- n-step SARSA
 @dataclasses.dataclass
 class NStepSarsaConfig(TabularConfig):
     """n-step SARSA (see :class:`TabularConfig` for the shared fields).
@@ -138,47 +183,106 @@ class NStepSarsaConfig(TabularConfig):
         self.n = check_positive_int("n", self.n)
 
 
-class NStepSarsa:
-    """On-policy n-step SARSA with an epsilon-greedy behaviour policy (S&B 7.2)."""
+class NStepSarsaKernelState(NamedTuple):
+    """The per-run state of n-step SARSA in the compiled engine."""
 
-    name = "n-step-sarsa"
+    n: int
+    Q: np.ndarray  # (R, S, A)
+    S: np.ndarray  # the NStepBuffer's arrays (see the module docstring)
+    A: np.ndarray
+    Rw: np.ndarray
+    t: np.ndarray
+    runs: np.ndarray  # arange(R)
+    greedy: np.ndarray  # scratch (R,)
+
+
+@njit(cache=True)
+def _start(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
+    kernels.select_epsilon_greedy(algo.Q, algo.Q, False, idx, states, eps, st, algo.greedy, out)
+
+
+@njit(cache=True)
+def _update(algo, i, tau, count, boot, x, b, alpha, gamma):  # type: ignore[no-untyped-def]
+    # Q(S_tau, A_tau) toward count rewards, plus gamma^count Q(x, b) where boot.
+    G, g = buffer_return(algo.Rw, i, tau, count, gamma)
+    value = algo.Q[i, x, b] if boot else 0.0
+    G += g * value
+    slot = tau % algo.S.shape[1]
+    s, a = algo.S[i, slot], algo.A[i, slot]
+    algo.Q[i, s, a] += alpha * (G - algo.Q[i, s, a])
+
+
+@njit(cache=True)
+def _step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
+    Q, n = algo.Q, algo.n
+    kernels.select_epsilon_greedy(Q, Q, False, algo.runs, s2, eps, st, algo.greedy, a2)  # A_{t+1}
+    for i in range(Q.shape[0]):
+        if not active[i]:  # waits at the start of its next episode with an empty buffer
+            continue
+        T = buffer_push(algo.S, algo.A, algo.Rw, algo.t, i, s[i], a[i], r[i])
+        x, b = s2[i], a2[i]
+        if T >= n:
+            _update(algo, i, T - n, n, not term[i], x, b, alpha[i], gamma)
+        if term[i] or trunc[i]:
+            for count in range(n - 1, 0, -1):  # tau = T - count, increasing
+                if T >= count:
+                    _update(algo, i, T - count, count, trunc[i], x, b, alpha[i], gamma)
+        if term[i]:  # a terminal state is worth 0 (matters when the model is unknown)
+            for c in range(Q.shape[2]):
+                Q[i, x, c] = 0.0
+
+
+@njit(cache=True)
+def _end(algo, idx, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
+    for j in range(idx.size):
+        algo.t[idx[j]] = 0
+
+
+NStepSarsaKernelState.start_kernel = _start  # type: ignore[attr-defined]
+NStepSarsaKernelState.step_kernel = _step  # type: ignore[attr-defined]
+NStepSarsaKernelState.end_kernel = _end  # type: ignore[attr-defined]
+
+
+class NStepSarsa(KernelAlgorithm):
+    """On-policy n-step SARSA with an epsilon-greedy behaviour policy (S&B 7.2), compiled.
+
+    Attributes:
+        Q: the action values, ``(R, S, A)``.
+        buf: the :class:`NStepBuffer` (its arrays are the kernel's).
+    """
 
     def __init__(self, config: NStepSarsaConfig) -> None:
-        self.config = config
-        self.alpha = parse_schedule(config.alpha, "alpha")
-        self.epsilon = parse_schedule(config.epsilon, "epsilon")
+        super().__init__("n-step-sarsa", config)
 
-    def setup(self, agent: TabularAgent) -> None:
-        self.agent = agent
-        self.rng = agent.rng
-        self.gamma = agent.gamma
-        self.runs = np.arange(agent.runs)
-        self.Q = new_q_table(agent, self.config.q_init)
+    @property
+    def compiled(self) -> bool:  # type: ignore[override]
+        """Run the compiled loops, unless ``step`` was wrapped on the instance.
+
+        A wrapper (``tests/test_tabular.py`` records every step to replay the
+        book's pseudocode) must be called at every step, so then the agent runs
+        its generic Python loop, which calls ``self.step`` (the same kernels,
+        the same draws).
+        """
+        return "step" not in vars(self)
+
+    def allocate(self, agent: TabularAgent) -> None:
+        self.Q = self.new_q(self.config.q_init)
         self.buf = NStepBuffer(agent.runs, self.config.n)
 
-    def current_epsilon(self) -> np.ndarray:
-        return schedule_now(self.epsilon, self.agent, self.config.schedule_unit)
+    def make_state(self) -> NStepSarsaKernelState:
+        b = self.buf
+        return NStepSarsaKernelState(
+            int(self.config.n),
+            self.Q,
+            b.S,
+            b.A,
+            b.R,
+            b.t,
+            self.runs,
+            np.zeros(self.runs.size, dtype=np.int64),
+        )
 
-    def start(self, idx: np.ndarray, s: np.ndarray) -> np.ndarray:
-        return epsilon_greedy(self.Q[idx, s], self.current_epsilon()[idx], self.rng)
-
-    def step(self, s, a, r, s2, terminated, truncated, active) -> np.ndarray:
-        g, runs, Q = self.gamma, self.runs, self.Q
-        alpha = schedule_now(self.alpha, self.agent, self.config.schedule_unit) * active
-        a2 = epsilon_greedy(Q[runs, s2], self.current_epsilon(), self.rng)  # A_{t+1}
-        self.buf.push(s, a, r, active)
-        for rows, tau, count, boot in self.buf.due(terminated, truncated, active):
-            value = np.where(boot, Q[rows, s2[rows], a2[rows]], 0.0)
-            G = self.buf.reward_sum(rows, tau, count, g) + g**count * value
-            st, at = self.buf.state_action(rows, tau)
-            Q[rows, st, at] += alpha[rows] * (G - Q[rows, st, at])
-        if terminated.any():  # a terminal state is worth 0 (matters when the model is unknown)
-            Q[runs[terminated], s2[terminated]] = 0.0
-        return a2
-
-    def end(self, idx: np.ndarray) -> None:
-        self.buf.reset(idx)
-
+    # -- tables ------------------------------------------------------------------
     def greedy_q(self) -> np.ndarray:
         return self.Q
 
