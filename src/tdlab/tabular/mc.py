@@ -1,4 +1,4 @@
-"""Monte Carlo prediction and control, batched over runs (Sutton & Barto 2018, chapter 5).
+"""Monte Carlo prediction and control on the compiled engine (Sutton & Barto 2018, chapter 5).
 
 * ``mc-prediction`` (S&B 5.1): ``V(S_t)`` moves toward the return ``G_t`` of
   first visits (``first_visit=True``) or of every visit, as a sample average
@@ -6,9 +6,10 @@
   constant or scheduled step ``alpha`` (S&B 6.1's constant-alpha MC).
 * ``mc-control`` (S&B 5.3, 5.4): the same for ``Q(S_t, A_t)``, with either
   exploring starts (``exploring_starts=True``: every episode starts in a
-  uniformly random non-terminal state with a uniformly random first action,
-  then follows the greedy policy; needs the env's model, which lets the
-  sampler put a run in any state) or an epsilon-greedy (epsilon-soft) policy.
+  uniformly random state of ``start_states`` (default: every non-terminal
+  state) with a uniformly random first action, then follows the greedy policy;
+  needs the env's model, which lets the sampler put a run in any state) or an
+  epsilon-greedy (epsilon-soft) policy.
 * ``off-policy-mc-prediction`` (S&B 5.5, 5.6): ``V^pi`` of a target policy
   from episodes of a behaviour policy ``b``, by ordinary importance sampling
   (``weighting="ordinary"``, eq. 5.5: ``sum rho G / |T(s)|``) or weighted
@@ -24,54 +25,85 @@
 
 Implementation details that matter:
 
-* Each run records its episode (states, actions, rewards, and for off-policy
-  MC the probability ``b(A|S)`` the action was drawn with, stored at
-  selection time so schedules cannot change it afterwards) in an
-  :class:`EpisodeBuffer`; the updates happen when the episode ends.
-* Returns of all the runs that end on a step come from one linear filter over
-  the reversed rewards (``G_t = R_{t+1} + gamma G_{t+1}``), first visits from
-  one ``np.unique``, and the table updates from ``np.bincount``: no Python loop
-  over runs or time steps. Every-visit constant-alpha MC applies the book's
-  backward sweep in closed form (a visit with ``k`` earlier visits to the same
-  state in the episode gets weight ``alpha (1 - alpha)^k``). Off-policy MC
-  needs its backward loop (the greedy test reads the table it just updated);
-  it runs over time steps, vectorized over the runs, with the episodes aligned
-  at their ends and stopped once every run has left the target policy.
+* Everything runs in the compiled tabular engine (:mod:`tdlab.tabular.engine`,
+  :mod:`tdlab.tabular.kernels`): the per-run state is one :class:`MCKernelState`
+  whose kernels the engine calls: ``step_kernel`` appends ``(S_t, A_t,
+  R_{t+1}, b(A_t|S_t))`` to the run's episode buffer, ``end_kernel`` runs the
+  Monte Carlo update as one backward loop over the finished episode, and
+  ``room_kernel`` / :meth:`MonteCarlo.grow` double the buffers' capacity when
+  a run's episode outgrows them.
+* The backward loop is the book's (``G <- gamma G + R_{t+1}`` for ``t = T-1 ..
+  0``), so updates land in the book's order. First visits are found in
+  ``O(T)`` with a counting scratch array: a forward pass counts each key's
+  occurrences in the episode, the backward pass counts them down, and a visit
+  is the first one exactly when its count reaches 0 (the scratch is all zeros
+  again afterwards, so it is shared by the runs and never saved).
+* The step size and epsilon of an episode's update are those of its last step
+  (the schedule values the episode ran with), recorded by ``step_kernel``;
+  ``b(A|S)`` of off-policy MC is stored when the action is drawn, so schedules
+  cannot change it afterwards.
 * A truncated episode (a TimeLimit, not part of the MDP) has no complete
   return: its tail is bootstrapped with the current estimate of the last
-  state (``V(S_T)``; for control the policy's expected ``Q(S_T, .)``; greedy
-  for exploring starts and off-policy MC). Without a TimeLimit, greedy
-  behaviour (exploring starts) can loop for ever in a deterministic env whose
-  greedy policy does not terminate (the windy gridworld): wrap it in a TimeLimit.
-* Only runs still learning (``active``) update at the end of an episode.
+  state (``V(S_T)``; for control the policy's expected ``Q(S_T, .)`` under the
+  episode's epsilon; greedy for exploring starts and off-policy MC). Without a
+  TimeLimit, greedy behaviour (exploring starts) can loop for ever in a
+  deterministic env whose greedy policy does not terminate (the windy
+  gridworld): wrap it in a TimeLimit.
+* Only runs still learning (``active``) record steps and act; the others
+  wait at the start of their next episode with their pending action.
+
+Random draws, all from the agent's generator (:attr:`TabularAgent.kernel_rng`),
+in run order within a call:
+
+* a fixed policy (prediction's ``pi``, off-policy prediction's ``b``): one
+  uniform per run, by inverse CDF over the policy table's running sums
+  (:func:`tdlab.tabular.prediction.sample_action`, as
+  :func:`tdlab.explore.sample_categorical`);
+* epsilon-greedy (``mc-control`` without exploring starts, ``off-policy-mc``):
+  :func:`tdlab.tabular.kernels.select_epsilon_greedy` (``A`` tie-breaking
+  uniforms per run, then one uniform per run against epsilon, then one random
+  action per run);
+* greedy with random ties (exploring starts after the first step): ``A``
+  uniforms per run, the largest among the tied actions wins;
+* exploring starts: per new episode one ``integers(K)`` for the start state
+  (``K`` allowed states), then, after all start states, one ``integers(A)``
+  per run for the first action.
 """
 
 from __future__ import annotations
 
 import dataclasses
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
-from scipy.signal import lfilter
+from numba import njit
 
 from tdlab.errors import ConfigError
-from tdlab.explore import argmax_random, epsilon_greedy, epsilon_greedy_probs, parse_schedule
+from tdlab.explore import parse_schedule
+from tdlab.tabular import kernels
 from tdlab.tabular.core import TabularAgent, TabularConfig, check_schedule_unit, check_step_size
+from tdlab.tabular.engine import KernelAlgorithm
 from tdlab.tabular.prediction import (
-    FixedPolicy,
     PredictionConfig,
     check_policy_spec,
     lookahead_q,
+    policy_cdf,
+    policy_table,
+    sample_action,
 )
-from tdlab.tabular.utils import new_q_table, new_v_table, schedule_now
 from tdlab.validate import check_bool, check_choice, check_finite, check_gamma
 
+#: Kinds of Monte Carlo learner in the kernels.
+PREDICTION, CONTROL_ES, CONTROL_SOFT, OFF_POLICY_CONTROL, OFF_POLICY_PREDICTION = 0, 1, 2, 3, 4
 
-# ---------------------------------------------------------------------- episodes and returns
+
+# ---------------------------------------------------------------------- episode buffers
 class EpisodeBuffer:
     """Per run, the states, actions, rewards and behaviour probabilities of the current episode.
 
-    Row ``i`` holds run ``i``'s steps ``0 .. length[i] - 1``; the capacity doubles as needed.
+    Row ``i`` holds run ``i``'s steps ``0 .. length[i] - 1`` (the kernels append
+    to it); :meth:`grow` doubles the capacity. Entries past ``length`` are
+    stale and never read.
     """
 
     def __init__(self, runs: int, capacity: int = 64) -> None:
@@ -80,54 +112,19 @@ class EpisodeBuffer:
         self.r = np.zeros((runs, capacity))
         self.b = np.ones((runs, capacity))
         self.length = np.zeros(runs, dtype=np.int64)
-        self.runs = np.arange(runs)
 
-    def push(
-        self,
-        s: np.ndarray,
-        a: np.ndarray,
-        r: np.ndarray,
-        active: np.ndarray,
-        b: np.ndarray | None = None,
-    ) -> None:
-        """Append one step ``(S_t, A_t, R_{t+1}[, b(A_t|S_t)])`` to the ``active`` runs' episodes.
+    @property
+    def capacity(self) -> int:
+        return int(self.s.shape[1])
 
-        Runs that are not active (they reached their episode target and wait at
-        the start of their next episode) record nothing.
-        """
-        if int(self.length.max(initial=0)) >= self.s.shape[1]:
-            self._grow()
-        rows = self.runs[active]
-        t = self.length[rows]
-        self.s[rows, t] = s[rows]
-        self.a[rows, t] = a[rows]
-        self.r[rows, t] = r[rows]
-        if b is not None:
-            self.b[rows, t] = b[rows]
-        self.length[rows] = t + 1
-
-    def _grow(self) -> None:
-        cap = self.s.shape[1]
+    def grow(self) -> None:
+        """Double the capacity, keeping the contents."""
+        cap = self.capacity
         for name in ("s", "a", "r", "b"):
             old = getattr(self, name)
             new = np.zeros((old.shape[0], 2 * cap), dtype=old.dtype)
             new[:, :cap] = old
             setattr(self, name, new)
-
-    def clear(self, idx: np.ndarray) -> None:
-        self.length[idx] = 0
-
-    def episodes(self, idx: np.ndarray) -> tuple[np.ndarray, ...]:
-        """``(s, a, r, b, valid)`` of runs ``idx``, each ``(k, L)`` with ``L`` the longest episode.
-
-        Rewards past an episode's end are 0 (the return filter relies on it).
-        """
-        L = int(self.length[idx].max(initial=0))
-        valid = np.arange(L)[None, :] < self.length[idx][:, None]
-        s, a = self.s[idx, :L], self.a[idx, :L]
-        r = np.where(valid, self.r[idx, :L], 0.0)
-        b = np.where(valid, self.b[idx, :L], 1.0)
-        return s, a, r, b, valid
 
     def tables(self) -> dict[str, np.ndarray]:
         L = max(1, int(self.length.max(initial=0)))  # only the filled part needs saving
@@ -140,29 +137,328 @@ class EpisodeBuffer:
         }
 
     def load_tables(self, d: dict[str, Any]) -> None:
+        """Restore :meth:`tables` (new arrays: the owner remakes its kernel state)."""
         L = np.asarray(d["ep_s"]).shape[1]
         cap = max(64, 1 << int(np.ceil(np.log2(max(L, 1)))))
         runs = self.s.shape[0]
         for name, key, dtype in (
             ("s", "ep_s", np.int64),
             ("a", "ep_a", np.int64),
-            ("r", "ep_r", float),
-            ("b", "ep_b", float),
+            ("r", "ep_r", np.float64),
+            ("b", "ep_b", np.float64),
         ):
             arr = np.zeros((runs, cap), dtype=dtype)
+            if name == "b":
+                arr[:] = 1.0
             arr[:, :L] = np.asarray(d[key], dtype=dtype)
             setattr(self, name, arr)
-        self.length = np.asarray(d["ep_length"], dtype=np.int64).copy()
+        self.length = np.array(d["ep_length"], dtype=np.int64)
+
+
+# ---------------------------------------------------------------------- kernel state
+class MCKernelState(NamedTuple):
+    """The per-run state of the Monte Carlo learners in the compiled engine.
+
+    Arrays a kind does not use are ``(1,)``-sized placeholders of the right
+    dimension, so every kind shares one compiled engine. ``R`` runs, ``S``
+    states, ``A`` actions, ``K`` the keys averaged over (``S``, or ``S * A``
+    for control), ``L`` the buffers' capacity.
+    """
+
+    kind: int  # PREDICTION, CONTROL_ES, CONTROL_SOFT, OFF_POLICY_CONTROL, OFF_POLICY_PREDICTION
+    first_visit: bool
+    averages: bool  # sample averages (alpha None), else a step size
+    weighted: bool  # off-policy prediction: weighted (else ordinary) importance sampling
+    start_state: int  # off-policy prediction's fixed start state, or -1
+    v_init: float  # off-policy prediction's estimate while a denominator is 0
+    Q: np.ndarray  # (R, S, A) control's action values
+    table: np.ndarray  # (R, K) what MC averages: V (prediction) or Q flattened (on-policy control)
+    counts: np.ndarray  # (R, K) visit counts of sample averages
+    C: np.ndarray  # (R, S, A) off-policy control's cumulative weights
+    G_rho: np.ndarray  # (R, S) off-policy prediction's sum rho G
+    W_sum: np.ndarray  # (R, S) its sum rho
+    N_is: np.ndarray  # (R, S) its visit count
+    act_cum: np.ndarray  # (S, A) cumulative probabilities of the fixed policy that acts
+    ratio: np.ndarray  # (S, A) pi / b (off-policy prediction)
+    es_states: np.ndarray  # (k,) the states exploring starts draw from
+    ep_s: np.ndarray  # (R, L) the episode buffers
+    ep_a: np.ndarray
+    ep_r: np.ndarray
+    ep_b: np.ndarray
+    length: np.ndarray  # (R,) steps in each run's buffer
+    last_s2: np.ndarray  # (R,) the state the last step reached
+    last_trunc: np.ndarray  # (R,) whether the last step was truncated
+    last_alpha: np.ndarray  # (R,) alpha of the last step
+    last_eps: np.ndarray  # (R,) epsilon of the last step
+    b_next: np.ndarray  # (R,) b(A|S) of each run's pending action (off-policy control)
+    idx: np.ndarray  # scratch (R,) int64
+    at: np.ndarray  # scratch (R,) int64
+    greedy: np.ndarray  # scratch (R,) int64
+    occ: np.ndarray  # scratch (K,) int64, zero between episodes
+
+
+# ---------------------------------------------------------------------- compiled pieces
+@njit(cache=True)
+def _row_max(Q: np.ndarray, i: int, x: int) -> float:
+    m = -np.inf
+    for b in range(Q.shape[2]):
+        m = max(m, Q[i, x, b])
+    return m
+
+
+@njit(cache=True)
+def _argmax_lowest(Q: np.ndarray, i: int, x: int) -> int:
+    # np.argmax: the first maximum (the target policy greedy_policy() reports).
+    best = 0
+    for b in range(1, Q.shape[2]):
+        if Q[i, x, b] > Q[i, x, best]:
+            best = b
+    return best
+
+
+@njit(cache=True)
+def _greedy_random(Q: np.ndarray, i: int, x: int, st: np.ndarray) -> int:
+    # A uniform per action; the largest among the maxima wins (tdlab.explore.argmax_random).
+    m = _row_max(Q, i, x)
+    pick, key = 0, -1.0
+    for b in range(Q.shape[2]):
+        u = kernels.random(st)
+        take = (Q[i, x, b] == m) & (u > key)
+        pick = b if take else pick
+        key = u if take else key
+    return pick
+
+
+@njit(cache=True)
+def _eps_greedy_prob(Q: np.ndarray, i: int, x: int, a: int, eps: float) -> float:
+    # pi(a|x) of epsilon-greedy, greedy ties sharing (tdlab.explore.epsilon_greedy_probs).
+    A = Q.shape[2]
+    m = _row_max(Q, i, x)
+    ties = 0
+    for b in range(A):
+        ties += Q[i, x, b] == m
+    g = 1.0 / ties if Q[i, x, a] == m else 0.0
+    return eps / A + (1.0 - eps) * g
+
+
+@njit(cache=True)
+def _eps_greedy_value(Q: np.ndarray, i: int, x: int, eps: float) -> float:
+    # sum_b pi(b|x) Q(x, b) under epsilon-greedy.
+    v = 0.0
+    for b in range(Q.shape[2]):
+        v += _eps_greedy_prob(Q, i, x, b, eps) * Q[i, x, b]
+    return v
+
+
+@njit(cache=True)
+def _visit(table, counts, averages, i, key, G, alpha):  # type: ignore[no-untyped-def]
+    # One visit's update: the incremental sample average, or a constant step.
+    if averages:
+        counts[i, key] += 1.0
+        table[i, key] += (G - table[i, key]) / counts[i, key]
+    else:
+        table[i, key] += alpha * (G - table[i, key])
+
+
+@njit(cache=True)
+def _key(algo, i, t):  # type: ignore[no-untyped-def]
+    if algo.kind == PREDICTION or algo.kind == OFF_POLICY_PREDICTION:
+        return algo.ep_s[i, t]
+    return algo.ep_s[i, t] * algo.Q.shape[2] + algo.ep_a[i, t]
+
+
+@njit(cache=True)
+def _is_value(algo, i, x):  # type: ignore[no-untyped-def]
+    den = algo.W_sum[i, x] if algo.weighted else algo.N_is[i, x]
+    return algo.G_rho[i, x] / den if den > 0 else algo.v_init
+
+
+@njit(cache=True)
+def _on_policy_episode(algo, i, gamma):  # type: ignore[no-untyped-def]
+    """S&B 5.1 / 5.3 / 5.4 (and constant-alpha MC) for run ``i``'s buffered episode."""
+    T = algo.length[i]
+    G = 0.0
+    if algo.last_trunc[i]:
+        x = algo.last_s2[i]
+        if algo.kind == PREDICTION:
+            G = algo.table[i, x]
+        elif algo.kind == CONTROL_ES:
+            G = _row_max(algo.Q, i, x)
+        else:
+            G = _eps_greedy_value(algo.Q, i, x, algo.last_eps[i])
+    occ = algo.occ
+    if algo.first_visit:
+        for t in range(T):
+            occ[_key(algo, i, t)] += 1
+    alpha = algo.last_alpha[i]
+    for t in range(T - 1, -1, -1):
+        G = gamma * G + algo.ep_r[i, t]
+        key = _key(algo, i, t)
+        if algo.first_visit:
+            occ[key] -= 1
+            if occ[key] > 0:  # an earlier visit in this episode: not the first
+                continue
+        _visit(algo.table, algo.counts, algo.averages, i, key, G, alpha)
+
+
+@njit(cache=True)
+def _off_policy_control_episode(algo, i, gamma):  # type: ignore[no-untyped-def]
+    """S&B 5.7's backward loop for run ``i``, stopped at the first non-greedy action."""
+    Q, C = algo.Q, algo.C
+    T = algo.length[i]
+    G = _row_max(Q, i, algo.last_s2[i]) if algo.last_trunc[i] else 0.0
+    W = 1.0
+    for t in range(T - 1, -1, -1):
+        G = gamma * G + algo.ep_r[i, t]
+        x, a = algo.ep_s[i, t], algo.ep_a[i, t]
+        C[i, x, a] += W
+        Q[i, x, a] += W / C[i, x, a] * (G - Q[i, x, a])
+        if a != _argmax_lowest(Q, i, x):
+            break
+        W /= algo.ep_b[i, t]
+
+
+@njit(cache=True)
+def _off_policy_prediction_episode(algo, i, gamma):  # type: ignore[no-untyped-def]
+    """S&B 5.5 / 5.6: add rho_{t:T-1} G_t and rho_{t:T-1} of (first) visits to the sums."""
+    T = algo.length[i]
+    G = _is_value(algo, i, algo.last_s2[i]) if algo.last_trunc[i] else 0.0
+    occ = algo.occ
+    if algo.first_visit:
+        for t in range(T):
+            occ[algo.ep_s[i, t]] += 1
+    rho = 1.0
+    for t in range(T - 1, -1, -1):
+        G = gamma * G + algo.ep_r[i, t]
+        x = algo.ep_s[i, t]
+        rho *= algo.ratio[x, algo.ep_a[i, t]]  # every step's ratio enters, first visit or not
+        if algo.first_visit:
+            occ[x] -= 1
+            if occ[x] > 0:
+                continue
+        algo.G_rho[i, x] += rho * G
+        algo.W_sum[i, x] += rho
+        algo.N_is[i, x] += 1.0
+
+
+@njit(cache=True)
+def _act(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
+    # The behaviour policy's actions of runs idx in states into out[idx[j]].
+    kind = algo.kind
+    if kind == PREDICTION or kind == OFF_POLICY_PREDICTION:
+        for j in range(idx.size):
+            out[idx[j]] = sample_action(algo.act_cum, states[j], st)
+    elif kind == CONTROL_ES:
+        for j in range(idx.size):
+            out[idx[j]] = _greedy_random(algo.Q, idx[j], states[j], st)
+    else:
+        kernels.select_epsilon_greedy(algo.Q, algo.Q, False, idx, states, eps, st, algo.greedy, out)
+        if kind == OFF_POLICY_CONTROL:
+            for j in range(idx.size):
+                i = idx[j]
+                algo.b_next[i] = _eps_greedy_prob(algo.Q, i, states[j], out[i], eps[i])
+
+
+# ---------------------------------------------------------------------- the engine's hooks
+@njit(cache=True)
+def _start(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
+    if algo.kind == CONTROL_ES:  # a uniformly random first action
+        A = algo.Q.shape[2]
+        for j in range(idx.size):
+            out[idx[j]] = kernels.integers(st, A)
+    else:
+        _act(algo, idx, states, eps, st, out)
+
+
+@njit(cache=True)
+def _step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
+    kind = algo.kind
+    n = 0
+    for i in range(s.size):
+        if not active[i]:
+            continue
+        t = algo.length[i]
+        algo.ep_s[i, t] = s[i]
+        algo.ep_a[i, t] = a[i]
+        algo.ep_r[i, t] = r[i]
+        algo.ep_b[i, t] = algo.b_next[i]
+        algo.length[i] = t + 1
+        algo.last_s2[i] = s2[i]
+        algo.last_trunc[i] = trunc[i]
+        algo.last_alpha[i] = alpha[i]
+        algo.last_eps[i] = eps[i]
+        if term[i]:  # a terminal state is worth 0 (matters when the model is unknown)
+            if kind == PREDICTION:
+                algo.table[i, s2[i]] = 0.0
+            elif kind != OFF_POLICY_PREDICTION:
+                for b in range(algo.Q.shape[2]):
+                    algo.Q[i, s2[i], b] = 0.0
+        algo.idx[n] = i
+        algo.at[n] = s2[i]
+        n += 1
+    _act(algo, algo.idx[:n], algo.at[:n], eps, st, a2)
+
+
+@njit(cache=True)
+def _end(algo, idx, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
+    for j in range(idx.size):
+        i = idx[j]
+        if algo.kind == OFF_POLICY_CONTROL:
+            _off_policy_control_episode(algo, i, gamma)
+        elif algo.kind == OFF_POLICY_PREDICTION:
+            _off_policy_prediction_episode(algo, i, gamma)
+        else:
+            _on_policy_episode(algo, i, gamma)
+        algo.length[i] = 0
+
+
+@njit(cache=True)
+def _start_states(algo, idx, st, out):  # type: ignore[no-untyped-def]
+    if algo.kind == CONTROL_ES:
+        k = algo.es_states.size
+        for j in range(idx.size):
+            out[j] = algo.es_states[int(kernels.integers(st, k))]
+        return True
+    if algo.start_state >= 0:
+        for j in range(idx.size):
+            out[j] = algo.start_state
+        return True
+    return False
+
+
+@njit(cache=True)
+def _room(algo):  # type: ignore[no-untyped-def]
+    cap = algo.ep_s.shape[1]
+    for i in range(algo.length.size):
+        if algo.length[i] >= cap:
+            return False
+    return True
+
+
+MCKernelState.start_kernel = _start  # type: ignore[attr-defined]
+MCKernelState.step_kernel = _step  # type: ignore[attr-defined]
+MCKernelState.end_kernel = _end  # type: ignore[attr-defined]
+MCKernelState.start_state_kernel = _start_states  # type: ignore[attr-defined]
+MCKernelState.room_kernel = _room  # type: ignore[attr-defined]
+
+
+# ---------------------------------------------------------------------- returns and updates
+@njit(cache=True)
+def _returns(r, lengths, gamma, tail, out):  # type: ignore[no-untyped-def]
+    for e in range(r.shape[0]):
+        G = tail[e]
+        for t in range(lengths[e] - 1, -1, -1):
+            G = gamma * G + r[e, t]
+            out[e, t] = G
 
 
 def discounted_returns(
     r: np.ndarray, lengths: np.ndarray, gamma: float, tail: np.ndarray
 ) -> np.ndarray:
-    """``G_t = R_{t+1} + gamma G_{t+1}`` for a batch of zero-padded episodes.
+    """``G_t = R_{t+1} + gamma G_{t+1}`` for a batch of zero-padded episodes (the kernels' loop).
 
     Args:
-        r: rewards, shape ``(k, L)``; ``r[i, t]`` is ``R_{t+1}`` of episode ``i``,
-            zero past its length.
+        r: rewards, shape ``(k, L)``; ``r[i, t]`` is ``R_{t+1}`` of episode ``i``.
         lengths: episode lengths ``T_i``, shape ``(k,)``.
         gamma: the discount factor.
         tail: value bootstrapped after the last step (0 for terminated episodes), ``(k,)``.
@@ -173,13 +469,10 @@ def discounted_returns(
     >>> discounted_returns(np.array([[1.0, 1.0, 1.0]]), np.array([3]), 0.5, np.array([8.0])).tolist()
     [[2.75, 3.5, 5.0]]
     """
-    k, L = r.shape
-    ext = np.zeros((k, L + 1))
-    ext[:, :L] = r
-    ext[np.arange(k), lengths] += tail  # R_{T+1} stand-in: the bootstrapped tail
-    G = lfilter([1.0], [1.0, -gamma], ext[:, ::-1], axis=1)[:, ::-1]
-    valid = np.arange(L)[None, :] < lengths[:, None]
-    return np.where(valid, G[:, :L], 0.0)
+    r = np.ascontiguousarray(r, dtype=np.float64)
+    out = np.zeros_like(r)
+    _returns(r, _i64(lengths), float(gamma), np.ascontiguousarray(tail, dtype=np.float64), out)
+    return out
 
 
 def occurrence_index(keys: np.ndarray) -> np.ndarray:
@@ -198,6 +491,22 @@ def occurrence_index(keys: np.ndarray) -> np.ndarray:
     return out
 
 
+@njit(cache=True)
+def _update_batch(table, counts, averages, rows, keys, G, lengths, first_visit, alpha, occ):  # type: ignore[no-untyped-def]
+    for e in range(rows.size):
+        T = lengths[e]
+        if first_visit:
+            for t in range(T):
+                occ[keys[e, t]] += 1
+        for t in range(T - 1, -1, -1):
+            key = keys[e, t]
+            if first_visit:
+                occ[key] -= 1
+                if occ[key] > 0:
+                    continue
+            _visit(table, counts, averages, rows[e], key, G[e, t], alpha[e])
+
+
 def mc_update(
     table: np.ndarray,
     counts: np.ndarray | None,
@@ -210,44 +519,39 @@ def mc_update(
 ) -> None:
     """Move ``table[row, key]`` toward the returns of the visits of a batch of episodes.
 
+    The backward loop of the end kernel (visits ``t = T-1 .. 0`` in the book's
+    order, first visits by counting), on given returns.
+
     Args:
-        table: values, shape ``(R, K)`` (``K`` states, or states x actions flattened); updated in place.
-        counts: visit counts ``(R, K)`` for sample averages (updated in place), or None.
+        table: values, shape ``(R, K)``, float64 C-contiguous; updated in place.
+        counts: visit counts ``(R, K)`` for sample averages (float64, updated in place), or None.
         rows: the run of each episode, shape ``(k,)``.
         keys: the state (or state-action) index of each step, shape ``(k, L)``.
         G: the return of each step, ``(k, L)``.
-        valid: which steps exist, ``(k, L)``.
+        valid: which steps exist, ``(k, L)`` (a prefix of each row).
         first_visit: only the first visit of each key in an episode counts.
         alpha: constant step of each episode ``(k,)``, or None for sample averages.
     """
-    K = table.shape[1]
-    flat = (rows[:, None] * K + keys)[valid]  # time order within each episode
-    g = G[valid]
-    a_vis = None if alpha is None else np.broadcast_to(alpha[:, None], keys.shape)[valid]
-    occ = occurrence_index(flat)
-    if first_visit:
-        keep = occ == 0
-        flat, g, occ = flat[keep], g[keep], occ[keep]
-        a_vis = None if a_vis is None else a_vis[keep]
-    if flat.size == 0:
-        return
-    cells, inv = np.unique(flat, return_inverse=True)
-    inv = inv.ravel()
-    m = np.bincount(inv).astype(float)  # visits per cell
-    tab = table.reshape(-1)
-    if a_vis is None:
-        assert counts is not None
-        cnt = counts.reshape(-1)
-        cnt[cells] += m
-        # Incremental sample average of every return seen so far (order-free).
-        tab[cells] += (np.bincount(inv, weights=g) - m * tab[cells]) / cnt[cells]
-        return
-    # Constant alpha: the book's backward sweep t = T-1 .. 0 in closed form; the
-    # visit with k earlier visits of its cell is applied k updates before the last.
-    a_cell = np.empty(cells.size)
-    a_cell[inv] = a_vis  # a cell belongs to one run, hence one alpha
-    contrib = np.bincount(inv, weights=a_vis * (1.0 - a_vis) ** occ * g)
-    tab[cells] = (1.0 - a_cell) ** m * tab[cells] + contrib
+    rows = _i64(rows)
+    averages = alpha is None
+    if averages and counts is None:
+        raise ConfigError("mc_update needs counts for sample averages (alpha None).")
+    _update_batch(
+        table,
+        np.zeros((1, 1)) if counts is None else counts,
+        averages,
+        rows,
+        _i64(keys),
+        np.ascontiguousarray(G, dtype=np.float64),
+        _i64(np.asarray(valid).sum(axis=1)),
+        bool(first_visit),
+        np.zeros(rows.size) if alpha is None else np.ascontiguousarray(alpha, dtype=np.float64),
+        np.zeros(table.shape[1], dtype=np.int64),
+    )
+
+
+def _i64(x: Any) -> np.ndarray:
+    return np.ascontiguousarray(x, dtype=np.int64)
 
 
 # ---------------------------------------------------------------------- configs
@@ -401,91 +705,83 @@ class OffPolicyMCPredictionConfig:
             )
 
 
-# ---------------------------------------------------------------------- prediction
-class MCPrediction:
-    """First- or every-visit Monte Carlo prediction of ``V^pi``."""
+# ---------------------------------------------------------------------- the learner
+class MonteCarlo(KernelAlgorithm):
+    """The Monte Carlo learners of this module, chosen by name, on the compiled engine.
 
-    name = "mc-prediction"
+    Public tables (shape ``(R, ...)``, one row per run), by algorithm:
 
-    def __init__(self, config: MCPredictionConfig) -> None:
-        self.config = config
-        self.alpha = None if config.alpha is None else parse_schedule(config.alpha, "alpha")
-
-    def setup(self, agent: TabularAgent) -> None:
-        self.agent = agent
-        self.gamma = agent.gamma
-        self.runs = np.arange(agent.runs)
-        self.policy = FixedPolicy(self.config.policy, agent)
-        self.V = new_v_table(agent, self.config.v_init)
-        self.N = np.zeros_like(self.V) if self.alpha is None else None
-        self.buf = EpisodeBuffer(agent.runs)
-        self._last = _LastStep(agent.runs)
-
-    def start(self, idx: np.ndarray, s: np.ndarray) -> np.ndarray:
-        return self.policy.sample(s)
-
-    def step(self, s, a, r, s2, terminated, truncated, active) -> np.ndarray:
-        self.buf.push(s, a, r, active)
-        alpha = (
-            None
-            if self.alpha is None
-            else schedule_now(self.alpha, self.agent, self.config.schedule_unit)
-        )
-        self._last.record(s2, truncated, active, alpha)
-        if terminated.any():
-            self.V[self.runs[terminated], s2[terminated]] = 0.0
-        return self.policy.sample(s2)
-
-    def end(self, idx: np.ndarray) -> None:
-        sel = idx[self._last.active[idx]]
-        if sel.size:
-            s, _, r, _, valid = self.buf.episodes(sel)
-            lengths = self.buf.length[sel]
-            tail = np.where(self._last.truncated[sel], self.V[sel, self._last.s2[sel]], 0.0)
-            G = discounted_returns(r, lengths, self.gamma, tail)
-            alpha = None if self.alpha is None else self._last.alpha[sel]
-            mc_update(self.V, self.N, sel, s, G, valid, self.config.first_visit, alpha)
-        self.buf.clear(idx)
-
-    def values(self) -> np.ndarray:
-        """The learned state values, shape ``(R, S)``."""
-        return self.V
-
-    def greedy_q(self) -> np.ndarray:
-        return lookahead_q(self.agent, self.V)
-
-    def tables(self) -> dict[str, np.ndarray]:
-        out = {"V": self.V, **self.buf.tables()}
-        if self.N is not None:
-            out["N"] = self.N
-        return out
-
-    def load_tables(self, d: dict[str, Any]) -> None:
-        self.V[...] = d["V"]
-        if self.N is not None:
-            self.N[...] = d["N"]
-        self.buf.load_tables(d)
-
-
-class OffPolicyMCPrediction:
-    """``V^pi`` from episodes of ``b``: ordinary or weighted importance sampling (S&B 5.5, 5.6).
-
-    Per run and state the learner keeps the sums ``sum rho G`` (``G_rho``),
-    ``sum rho`` (``C``) and the visit count ``N``; the estimate is their ratio,
-    so no update order or step size enters.
+    * ``mc-prediction``: ``V`` ``(R, S)``, and ``N`` (visit counts) for sample averages;
+    * ``mc-control``: ``Q`` ``(R, S, A)``, and ``N`` for sample averages;
+      ``es_states`` with exploring starts;
+    * ``off-policy-mc``: ``Q`` and ``C`` (cumulative weights), ``b_next``;
+    * ``off-policy-mc-prediction``: ``G_rho``, ``C`` (``sum rho``) and ``N``
+      ``(R, S)``; :meth:`values` is their ratio. ``probs`` / ``behaviour_probs``
+      are the target's and the behaviour's ``(S, A)`` tables.
     """
 
-    name = "off-policy-mc-prediction"
+    NAMES = ("mc-prediction", "mc-control", "off-policy-mc", "off-policy-mc-prediction")
 
-    def __init__(self, config: OffPolicyMCPredictionConfig) -> None:
-        self.config = config
+    def __init__(self, name: str, config: Any) -> None:
+        super().__init__(name, config)
+        if name == "mc-prediction":
+            self.kind = PREDICTION
+        elif name == "mc-control":
+            self.kind = CONTROL_ES if config.exploring_starts else CONTROL_SOFT
+        elif name == "off-policy-mc":
+            self.kind = OFF_POLICY_CONTROL
+        else:
+            self.kind = OFF_POLICY_PREDICTION
+        # Exploring starts act greedily (epsilon 0); a uniform behaviour is epsilon 1.
+        if self.kind == CONTROL_ES:
+            self.epsilon = parse_schedule(0.0)
+        elif self.kind == OFF_POLICY_CONTROL and config.behaviour == "uniform":
+            self.epsilon = parse_schedule(1.0)
+        self.sched = np.array(
+            kernels.schedule_params(self.alpha) + kernels.schedule_params(self.epsilon)
+        )
+        self.averages = self.kind in (PREDICTION, CONTROL_ES, CONTROL_SOFT) and config.alpha is None
 
-    def setup(self, agent: TabularAgent) -> None:
-        self.agent = agent
-        self.gamma = agent.gamma
-        self.policy = FixedPolicy(self.config.policy, agent)  # the target (what DP evaluates)
-        self.behaviour = FixedPolicy(self.config.behaviour, agent)
-        uncovered = (self.policy.probs > 0) & (self.behaviour.probs == 0)
+    @property
+    def compiled(self) -> bool:  # type: ignore[override]
+        # A step hook set on the instance (a test recording every step wraps it)
+        # must be called: then the agent runs the generic loop, which calls the
+        # hooks; the kernels and their draws are the same either way.
+        return "step" not in self.__dict__
+
+    # -- set-up ------------------------------------------------------------------
+    def allocate(self, agent: TabularAgent) -> None:
+        R, S, A = agent.runs, agent.num_states, agent.num_actions
+        cfg, kind = self.config, self.kind
+        control = kind in (CONTROL_ES, CONTROL_SOFT, OFF_POLICY_CONTROL)
+        self.Q = self.new_q(cfg.q_init) if control else None
+        self.V = self.new_v(cfg.v_init) if kind == PREDICTION else None
+        table = self.V if kind == PREDICTION else self.Q
+        self.N = np.zeros_like(table) if self.averages else None
+        self.C = np.zeros_like(self.Q) if kind == OFF_POLICY_CONTROL else None
+        self.b_next = np.ones(R)  # b(A|S) of each run's pending action (off-policy control)
+        self.es_states = self._es_states(agent) if kind == CONTROL_ES else None
+        self.start_state = self._start_state(agent) if kind == OFF_POLICY_PREDICTION else None
+        self.probs = self.behaviour_probs = self.ratio = None
+        if kind == PREDICTION:
+            self.probs = policy_table(cfg.policy, S, A)
+        if kind == OFF_POLICY_PREDICTION:
+            self._importance_tables(S, A)
+            self.G_rho, self.C, self.N = np.zeros((R, S)), np.zeros((R, S)), np.zeros((R, S))
+        self.buf = EpisodeBuffer(R)
+        self._scratch = tuple(np.zeros(R, dtype=np.int64) for _ in range(3))
+        self._occ = np.zeros(S * A if control else S, dtype=np.int64)
+        self._last = (
+            np.zeros(R, dtype=np.int64),
+            np.zeros(R, dtype=bool),
+            np.zeros(R),
+            np.zeros(R),
+        )
+
+    def _importance_tables(self, S: int, A: int) -> None:
+        self.probs = policy_table(self.config.policy, S, A)  # the target (what DP evaluates)
+        self.behaviour_probs = policy_table(self.config.behaviour, S, A)
+        uncovered = (self.probs > 0) & (self.behaviour_probs == 0)
         if uncovered.any():
             s, a = (int(x[0]) for x in np.nonzero(uncovered))
             raise ConfigError(
@@ -493,16 +789,36 @@ class OffPolicyMCPrediction:
                 f"policy may take; off-policy prediction needs b(a|s) > 0 wherever pi(a|s) > 0."
             )
         with np.errstate(divide="ignore", invalid="ignore"):
-            self.ratio = np.where(
-                self.behaviour.probs > 0, self.policy.probs / self.behaviour.probs, 0.0
+            self.ratio = np.where(self.behaviour_probs > 0, self.probs / self.behaviour_probs, 0.0)
+
+    def _es_states(self, agent: TabularAgent) -> np.ndarray:
+        if agent.mdp is None or not getattr(agent.batch, "can_choose_start", False):
+            raise ConfigError(
+                "exploring starts need the env's exact model (to start episodes in any state); "
+                "this env or batched=False does not provide it. Use exploring_starts=False."
             )
-        S = agent.num_states
-        self.G_rho = np.zeros((agent.runs, S))
-        self.C = np.zeros((agent.runs, S))
-        self.N = np.zeros((agent.runs, S))
-        self.start_state = self._start_state(agent)
-        self.buf = EpisodeBuffer(agent.runs)
-        self._last = _LastStep(agent.runs)
+        spec = self.config.start_states
+        if spec is None:
+            return np.flatnonzero(~agent.mdp.terminal).astype(np.int64)
+        out = []
+        for x in spec:
+            if isinstance(x, (list, tuple)):
+                out.append(agent.state_of(tuple(x)))
+            elif isinstance(x, (int, np.integer)) and 0 <= int(x) < agent.num_states:
+                out.append(int(x))
+            else:
+                raise ConfigError(
+                    f"start_states holds {x!r}, which is neither a state index in "
+                    f"[0, {agent.num_states - 1}] nor an observation."
+                )
+        states = np.asarray(out, dtype=np.int64)
+        if agent.mdp.terminal[states].any():
+            bad = int(states[agent.mdp.terminal[states]][0])
+            raise ConfigError(
+                f"start_states holds the terminal state {agent.mdp.state_names[bad]}; exploring "
+                f"starts need states where the episode goes on."
+            )
+        return states
 
     def _start_state(self, agent: TabularAgent) -> int | None:
         spec = self.config.start_state
@@ -529,307 +845,86 @@ class OffPolicyMCPrediction:
             )
         return s
 
-    def start_states(self, idx: np.ndarray) -> np.ndarray | None:
-        if self.start_state is None:
-            return None
-        return np.full(np.size(idx), self.start_state, dtype=np.int64)
+    def make_state(self) -> MCKernelState:
+        kind, R = self.kind, self.runs.size
+        d2, d3 = np.zeros((1, 1)), np.zeros((1, 1, 1))
+        Q = d3 if self.Q is None else self.Q
+        if kind == PREDICTION:
+            table = self.V
+        elif kind in (CONTROL_ES, CONTROL_SOFT):
+            table = self.Q.reshape(R, -1)  # a view: Q flattened over (state, action)
+        else:
+            table = d2
+        acting = self.behaviour_probs if kind == OFF_POLICY_PREDICTION else self.probs
+        is_pred = kind == OFF_POLICY_PREDICTION
+        buf = self.buf
+        cfg = self.config
+        return MCKernelState(
+            kind,
+            bool(getattr(cfg, "first_visit", False)),
+            bool(self.averages),
+            getattr(cfg, "weighting", "") == "weighted",
+            -1 if self.start_state is None else int(self.start_state),
+            float(getattr(cfg, "v_init", 0.0)),
+            Q,
+            table,
+            self.N.reshape(R, -1) if self.averages else d2,  # flat like table
+            self.C if kind == OFF_POLICY_CONTROL else d3,
+            self.G_rho if is_pred else d2,
+            self.C if is_pred else d2,
+            self.N if is_pred else d2,
+            d2 if acting is None else policy_cdf(acting),
+            self.ratio if is_pred else d2,
+            np.zeros(1, dtype=np.int64) if self.es_states is None else self.es_states,
+            buf.s,
+            buf.a,
+            buf.r,
+            buf.b,
+            buf.length,
+            *self._last,
+            self.b_next,
+            *self._scratch,
+            self._occ,
+        )
 
-    def start(self, idx: np.ndarray, s: np.ndarray) -> np.ndarray:
-        return self.behaviour.sample(s)
+    def grow(self) -> None:
+        self.buf.grow()
+        self.kstate = self.make_state()
 
-    def step(self, s, a, r, s2, terminated, truncated, active) -> np.ndarray:
-        self.buf.push(s, a, r, active)
-        self._last.record(s2, truncated, active)
-        return self.behaviour.sample(s2)
-
-    def end(self, idx: np.ndarray) -> None:
-        sel = idx[self._last.active[idx]]
-        if sel.size:
-            self._learn(sel)
-        self.buf.clear(idx)
-
-    def _learn(self, sel: np.ndarray) -> None:
-        s, a, r, _, valid = self.buf.episodes(sel)
-        lengths = self.buf.length[sel]
-        V = self.values()
-        tail = np.where(self._last.truncated[sel], V[sel, self._last.s2[sel]], 0.0)
-        G = discounted_returns(r, lengths, self.gamma, tail)
-        step_ratio = np.where(valid, self.ratio[s, a], 1.0)
-        # rho_{t:T-1}: the product of the ratios from t to the episode's end.
-        rho = np.cumprod(step_ratio[:, ::-1], axis=1)[:, ::-1]
-        S = self.agent.num_states
-        flat = (sel[:, None] * S + s)[valid]
-        rho_v, g_v = rho[valid], G[valid]
-        if self.config.first_visit:
-            keep = occurrence_index(flat) == 0
-            flat, rho_v, g_v = flat[keep], rho_v[keep], g_v[keep]
-        if flat.size == 0:
-            return
-        cells, inv = np.unique(flat, return_inverse=True)
-        inv = inv.ravel()
-        self.G_rho.reshape(-1)[cells] += np.bincount(inv, weights=rho_v * g_v)
-        self.C.reshape(-1)[cells] += np.bincount(inv, weights=rho_v)
-        self.N.reshape(-1)[cells] += np.bincount(inv)
-
+    # -- values and tables -----------------------------------------------------------
     def values(self) -> np.ndarray:
-        """The estimates ``V(s)``, shape ``(R, S)`` (``v_init`` where nothing was seen yet)."""
+        """The state values, shape ``(R, S)`` (prediction only; ``v_init`` where nothing was seen)."""
+        if self.kind == PREDICTION:
+            return self.V
+        if self.kind != OFF_POLICY_PREDICTION:
+            raise AttributeError(f"{self.name} learns action values: read .Q")
         den = self.N if self.config.weighting == "ordinary" else self.C
         with np.errstate(divide="ignore", invalid="ignore"):
             return np.where(den > 0, self.G_rho / den, self.config.v_init)
 
     def greedy_q(self) -> np.ndarray:
+        if self.Q is not None:
+            return self.Q
         return lookahead_q(self.agent, self.values())
 
     def tables(self) -> dict[str, np.ndarray]:
-        return {"G_rho": self.G_rho, "C": self.C, "N": self.N, **self.buf.tables()}
-
-    def load_tables(self, d: dict[str, Any]) -> None:
-        self.G_rho[...] = d["G_rho"]
-        self.C[...] = d["C"]
-        self.N[...] = d["N"]
-        self.buf.load_tables(d)
-
-
-class _LastStep:
-    """What ``end()`` needs of the step that ended an episode (set in the same loop turn)."""
-
-    def __init__(self, runs: int) -> None:
-        self.s2 = np.zeros(runs, dtype=np.int64)
-        self.truncated = np.zeros(runs, dtype=bool)
-        self.active = np.ones(runs, dtype=bool)
-        self.alpha = np.zeros(runs)
-        self.epsilon = np.zeros(runs)
-
-    def record(self, s2, truncated, active, alpha=None, epsilon=None) -> None:
-        self.s2, self.truncated, self.active = s2, truncated, active
-        if alpha is not None:
-            self.alpha = alpha
-        if epsilon is not None:
-            self.epsilon = epsilon
-
-
-# ---------------------------------------------------------------------- on-policy control
-class MCControl:
-    """On-policy first- or every-visit Monte Carlo control, exploring starts or epsilon-soft."""
-
-    name = "mc-control"
-
-    def __init__(self, config: MCControlConfig) -> None:
-        self.config = config
-        self.alpha = None if config.alpha is None else parse_schedule(config.alpha, "alpha")
-        self.epsilon = parse_schedule(config.epsilon, "epsilon")
-
-    def setup(self, agent: TabularAgent) -> None:
-        self.agent = agent
-        self.rng = agent.rng
-        self.gamma = agent.gamma
-        self.runs = np.arange(agent.runs)
-        self.A = agent.num_actions
-        self.Q = new_q_table(agent, self.config.q_init)
-        self.N = np.zeros_like(self.Q) if self.alpha is None else None
-        self.buf = EpisodeBuffer(agent.runs)
-        self._last = _LastStep(agent.runs)
-        if self.config.exploring_starts:
-            if agent.mdp is None or not getattr(agent.batch, "can_choose_start", False):
-                raise ConfigError(
-                    "exploring starts need the env's exact model (to start episodes in any state); "
-                    "this env or batched=False does not provide it. Use exploring_starts=False."
-                )
-            self.es_states = self._es_states(agent)
-
-    def _es_states(self, agent: TabularAgent) -> np.ndarray:
-        assert agent.mdp is not None
-        spec = self.config.start_states
-        if spec is None:
-            return np.flatnonzero(~agent.mdp.terminal)
-        out = []
-        for x in spec:
-            if isinstance(x, (list, tuple)):
-                out.append(agent.state_of(tuple(x)))
-            elif isinstance(x, (int, np.integer)) and 0 <= int(x) < agent.num_states:
-                out.append(int(x))
-            else:
-                raise ConfigError(
-                    f"start_states holds {x!r}, which is neither a state index in "
-                    f"[0, {agent.num_states - 1}] nor an observation."
-                )
-        states = np.asarray(out, dtype=np.int64)
-        if agent.mdp.terminal[states].any():
-            bad = int(states[agent.mdp.terminal[states]][0])
-            raise ConfigError(
-                f"start_states holds the terminal state {agent.mdp.state_names[bad]}; exploring "
-                f"starts need states where the episode goes on."
-            )
-        return states
-
-    # -- policy ------------------------------------------------------------------
-    def current_epsilon(self) -> np.ndarray:
-        if self.config.exploring_starts:
-            return np.zeros(self.agent.runs)
-        return schedule_now(self.epsilon, self.agent, self.config.schedule_unit)
-
-    def _act(self, rows: np.ndarray, s: np.ndarray) -> np.ndarray:
-        if self.config.exploring_starts:
-            return argmax_random(self.Q[rows, s], self.rng)
-        return epsilon_greedy(self.Q[rows, s], self.current_epsilon()[rows], self.rng)
-
-    def start_states(self, idx: np.ndarray) -> np.ndarray | None:
-        if not self.config.exploring_starts:
-            return None
-        return self.es_states[self.rng.integers(0, self.es_states.size, size=np.size(idx))]
-
-    def start(self, idx: np.ndarray, s: np.ndarray) -> np.ndarray:
-        if self.config.exploring_starts:
-            return self.rng.integers(0, self.A, size=np.size(idx))
-        return self._act(idx, s)
-
-    # -- learning ----------------------------------------------------------------
-    def step(self, s, a, r, s2, terminated, truncated, active) -> np.ndarray:
-        self.buf.push(s, a, r, active)
-        alpha = (
-            None
-            if self.alpha is None
-            else schedule_now(self.alpha, self.agent, self.config.schedule_unit)
-        )
-        self._last.record(s2, truncated, active, alpha, self.current_epsilon())
-        if terminated.any():
-            self.Q[self.runs[terminated], s2[terminated]] = 0.0
-        return self._act(self.runs, s2)
-
-    def _tail(self, rows: np.ndarray) -> np.ndarray:
-        """Value of the last state of truncated episodes under the current policy."""
-        q = self.Q[rows, self._last.s2[rows]]
-        if self.config.exploring_starts:
-            v = q.max(axis=1)
+        kind = self.kind
+        if kind == OFF_POLICY_PREDICTION:
+            out = {"G_rho": self.G_rho, "C": self.C, "N": self.N}
+        elif kind == OFF_POLICY_CONTROL:
+            out = {"Q": self.Q, "C": self.C, "b_next": self.b_next}
         else:
-            # Expected value under the epsilon the episode was run with.
-            v = (epsilon_greedy_probs(q, self._last.epsilon[rows]) * q).sum(axis=1)
-        return np.where(self._last.truncated[rows], v, 0.0)
-
-    def end(self, idx: np.ndarray) -> None:
-        sel = idx[self._last.active[idx]]
-        if sel.size:
-            s, a, r, _, valid = self.buf.episodes(sel)
-            G = discounted_returns(r, self.buf.length[sel], self.gamma, self._tail(sel))
-            alpha = None if self.alpha is None else self._last.alpha[sel]
-            Qf = self.Q.reshape(self.agent.runs, -1)
-            Nf = None if self.N is None else self.N.reshape(self.agent.runs, -1)
-            mc_update(Qf, Nf, sel, s * self.A + a, G, valid, self.config.first_visit, alpha)
-        self.buf.clear(idx)
-
-    # -- tables ------------------------------------------------------------------
-    def greedy_q(self) -> np.ndarray:
-        return self.Q
-
-    def tables(self) -> dict[str, np.ndarray]:
-        out = {"Q": self.Q, **self.buf.tables()}
-        if self.N is not None:
-            out["N"] = self.N
-        return out
+            out = {"V": self.V} if kind == PREDICTION else {"Q": self.Q}
+            if self.N is not None:
+                out["N"] = self.N
+        return {**out, **self.buf.tables()}
 
     def load_tables(self, d: dict[str, Any]) -> None:
-        self.Q[...] = d["Q"]
-        if self.N is not None:
-            self.N[...] = d["N"]
+        for key, arr in self.tables().items():
+            if not key.startswith("ep_"):
+                arr[...] = d[key]
         self.buf.load_tables(d)
-
-
-# ---------------------------------------------------------------------- off-policy control
-class OffPolicyMC:
-    """Off-policy Monte Carlo control with weighted importance sampling (S&B 5.7)."""
-
-    name = "off-policy-mc"
-
-    def __init__(self, config: OffPolicyMCConfig) -> None:
-        self.config = config
-        self.epsilon = (
-            parse_schedule(config.epsilon, "epsilon")
-            if config.behaviour == "epsilon-greedy"
-            else parse_schedule(1.0)
-        )
-
-    def setup(self, agent: TabularAgent) -> None:
-        self.agent = agent
-        self.rng = agent.rng
-        self.gamma = agent.gamma
-        self.runs = np.arange(agent.runs)
-        self.A = agent.num_actions
-        self.Q = new_q_table(agent, self.config.q_init)
-        self.C = np.zeros_like(self.Q)
-        self.b_next = np.ones(agent.runs)  # b(A|S) of each run's next action
-        self.buf = EpisodeBuffer(agent.runs)
-        self._last = _LastStep(agent.runs)
-
-    def current_epsilon(self) -> np.ndarray:
-        return schedule_now(self.epsilon, self.agent, self.config.schedule_unit)
-
-    def _behave(self, rows: np.ndarray, s: np.ndarray) -> np.ndarray:
-        """Draw behaviour actions and remember the probability each was drawn with."""
-        q = self.Q[rows, s]
-        eps = self.current_epsilon()[rows]
-        a = epsilon_greedy(q, eps, self.rng)
-        self.b_next[rows] = epsilon_greedy_probs(q, eps)[np.arange(rows.size), a]
-        return a
-
-    def start(self, idx: np.ndarray, s: np.ndarray) -> np.ndarray:
-        return self._behave(idx, s)
-
-    def step(self, s, a, r, s2, terminated, truncated, active) -> np.ndarray:
-        self.buf.push(s, a, r, active, self.b_next)
-        self._last.record(s2, truncated, active)
-        if terminated.any():
-            self.Q[self.runs[terminated], s2[terminated]] = 0.0
-        if active.all():
-            return self._behave(self.runs, s2)
-        # Waiting runs keep their next action and the probability it was drawn with.
-        a2 = np.array(a, dtype=np.int64, copy=True)
-        a2[active] = self._behave(self.runs[active], s2[active])
-        return a2
-
-    def end(self, idx: np.ndarray) -> None:
-        sel = idx[self._last.active[idx]]
-        if sel.size:
-            self._learn(sel)
-        self.buf.clear(idx)
-
-    def _learn(self, sel: np.ndarray) -> None:
-        """The backward sweep of S&B 5.7 for the episodes of runs ``sel``, aligned at their ends."""
-        Q, C, g = self.Q, self.C, self.gamma
-        s, a, r, b, _ = self.buf.episodes(sel)
-        lengths = self.buf.length[sel]
-        last = self._last
-        # G starts at the greedy value of the last state for truncated episodes.
-        G = np.where(last.truncated[sel], Q[sel, last.s2[sel]].max(axis=1), 0.0)
-        W = np.ones(sel.size)
-        alive = lengths > 0
-        k = np.arange(sel.size)
-        for back in range(int(lengths.max(initial=0))):
-            t = lengths - 1 - back
-            m = alive & (t >= 0)
-            if not m.any():
-                break
-            km, rows, tm = k[m], sel[m], t[m]
-            st, at = s[km, tm], a[km, tm]
-            G[km] = g * G[km] + r[km, tm]
-            C[rows, st, at] += W[km]
-            Q[rows, st, at] += W[km] / C[rows, st, at] * (G[km] - Q[rows, st, at])
-            # Continue only while the target policy would have taken A_t: greedy,
-            # ties to the lowest action (the policy greedy_policy() reports).
-            greedy = np.argmax(Q[rows, st], axis=1) == at
-            alive[km] = greedy
-            W[km] = W[km] / b[km, tm]
-
-    def greedy_q(self) -> np.ndarray:
-        return self.Q
-
-    def tables(self) -> dict[str, np.ndarray]:
-        return {"Q": self.Q, "C": self.C, "b_next": self.b_next, **self.buf.tables()}
-
-    def load_tables(self, d: dict[str, Any]) -> None:
-        self.Q[...] = d["Q"]
-        self.C[...] = d["C"]
-        self.b_next[...] = d["b_next"]
-        self.buf.load_tables(d)
+        self.kstate = self.make_state()
 
 
 # ---------------------------------------------------------------------- registry hooks
@@ -851,10 +946,4 @@ def build(
     batched: bool | None = None,
 ) -> TabularAgent:
     """The agent of :func:`tdlab.make_agent` for the algorithms of this module."""
-    algo = {
-        "mc-prediction": MCPrediction,
-        "off-policy-mc-prediction": OffPolicyMCPrediction,
-        "mc-control": MCControl,
-        "off-policy-mc": OffPolicyMC,
-    }[name](config)
-    return TabularAgent(env, algo, runs=runs, seed=seed, batched=batched)
+    return TabularAgent(env, MonteCarlo(name, config), runs=runs, seed=seed, batched=batched)
