@@ -171,7 +171,7 @@ def schedule_params(sched: Any) -> tuple[float, float, float, float]:
     return float(EXPONENTIAL), float(sched.start), float(sched.decay), float(sched.floor)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def schedule_value(p: np.ndarray, off: int, t: float) -> float:
     """Value at count ``t`` of the schedule stored in ``p[off:off + 4]`` (same formulas as explore)."""
     kind = int(p[off])
@@ -382,7 +382,7 @@ def _hook(algo: Any, name: str, required: bool) -> Any:
     return fn
 
 
-@overload(algo_start, jit_options={"cache": True})
+@overload(algo_start, jit_options={"cache": True}, inline="always")
 def _ov_start(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
     fn = _hook(algo, "start_kernel", True)
 
@@ -392,7 +392,7 @@ def _ov_start(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
     return impl
 
 
-@overload(algo_step, jit_options={"cache": True})
+@overload(algo_step, jit_options={"cache": True}, inline="always")
 def _ov_step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
     fn = _hook(algo, "step_kernel", True)
 
@@ -402,7 +402,7 @@ def _ov_step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):
     return impl
 
 
-@overload(algo_end, jit_options={"cache": True})
+@overload(algo_end, jit_options={"cache": True}, inline="always")
 def _ov_end(algo, idx, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
     fn = _hook(algo, "end_kernel", False)
     if fn is None:
@@ -418,7 +418,7 @@ def _ov_end(algo, idx, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
     return impl
 
 
-@overload(algo_start_states, jit_options={"cache": True})
+@overload(algo_start_states, jit_options={"cache": True}, inline="always")
 def _ov_start_states(algo, idx, st, out):  # type: ignore[no-untyped-def]
     fn = _hook(algo, "start_state_kernel", False)
     if fn is None:
@@ -434,7 +434,7 @@ def _ov_start_states(algo, idx, st, out):  # type: ignore[no-untyped-def]
     return impl
 
 
-@overload(algo_room, jit_options={"cache": True})
+@overload(algo_room, jit_options={"cache": True}, inline="always")
 def _ov_room(algo):  # type: ignore[no-untyped-def]
     fn = _hook(algo, "room_kernel", False)
     if fn is None:
@@ -512,7 +512,7 @@ class KModel(NamedTuple):
     max_steps: int  # the TimeLimit, 0 for none
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _sample_successor(m: Any, x: int, b: int, u: float) -> tuple[int, float]:
     # (S', R) for state x and action b from the uniform u, as _Sampler.sample finds it:
     # the padded within-row table, or a binary search of the global running sum.
@@ -536,7 +536,7 @@ def _sample_successor(m: Any, x: int, b: int, u: float) -> tuple[int, float]:
     return m.succ[pos], rew
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _sample_start(m: Any, st: np.ndarray) -> int:
     if m.start_only >= 0:
         return m.start_only
