@@ -11,7 +11,7 @@ Oracles:
   traces) equals a transcription of S&B 12.8's pseudocode;
 * resume from a mid-episode checkpoint (nonzero traces, a half-full n-step
   buffer) equals the uninterrupted run bit for bit;
-* the kernels' n-step buffer helpers equal :class:`NStepBuffer`'s numpy methods.
+* the kernels' n-step buffer helpers keep the last ``n + 1`` steps of each run.
 """
 
 from __future__ import annotations
@@ -297,23 +297,27 @@ def test_trace_kinds_outside_an_algorithm_give_one_sentence(algo, trace):
     assert "trace must be one of" in msg and repr(trace) in msg and "\n" not in msg, msg
 
 
-def test_kernel_buffer_helpers_equal_the_numpy_buffer():
+def test_kernel_buffer_helpers_keep_the_last_n_plus_1_steps():
+    # buffer_push / buffer_return against each run's whole history in a list.
     rng = np.random.default_rng(0)
     runs, n, gamma = 3, 4, 0.9
-    np_buf, k_buf = NStepBuffer(runs, n), NStepBuffer(runs, n)
+    buf = NStepBuffer(runs, n)
+    hist: list[list[tuple[int, int, float]]] = [[] for _ in range(runs)]
     for _ in range(11):
         s, a, r = rng.integers(0, 9, runs), rng.integers(0, 3, runs), rng.normal(size=runs)
-        active = rng.random(runs) < 0.8
-        np_buf.push(s, a, r, active)
-        for i in np.flatnonzero(active):
-            T = buffer_push(k_buf.S, k_buf.A, k_buf.R, k_buf.t, i, s[i], a[i], r[i])
-            assert T == np_buf.t[i]
-    for key, table in np_buf.tables().items():
-        assert np.array_equal(table, k_buf.tables()[key]), key
-    rows = np.arange(runs)
-    for count in range(1, n + 1):
-        tau = np.maximum(np_buf.t - count, 0)
-        want = np_buf.reward_sum(rows, tau, count, gamma)
-        for i in rows:
-            G, g = buffer_return(k_buf.R, i, tau[i], count, gamma)
-            assert G == pytest.approx(want[i], abs=1e-12) and g == pytest.approx(gamma**count)
+        for i in np.flatnonzero(rng.random(runs) < 0.8):
+            T = buffer_push(buf.S, buf.A, buf.R, buf.t, i, s[i], a[i], r[i])
+            hist[i].append((int(s[i]), int(a[i]), float(r[i])))
+            assert T == buf.t[i] == len(hist[i])
+    for i in range(runs):
+        T = len(hist[i])
+        assert T > n
+        for tau in range(T - n, T):
+            assert buf.S[i, tau % (n + 1)] == hist[i][tau][0]
+            assert buf.A[i, tau % (n + 1)] == hist[i][tau][1]
+            for count in range(1, T - tau + 1):
+                G, g = buffer_return(buf.R, i, tau, count, gamma)
+                want = sum(gamma**k * hist[i][tau + k][2] for k in range(count))
+                assert G == pytest.approx(want, abs=1e-12) and g == pytest.approx(gamma**count)
+    buf.reset(np.array([1]))
+    assert buf.t.tolist()[1] == 0

@@ -24,8 +24,8 @@ Implementation details that matter:
   :mod:`tdlab.tabular.engine`): on an env that publishes its model one kernel
   call advances all ``R`` runs by a chunk of steps.
 
-The buffer's layout, for compiled kernels (n-step TD uses the same): four
-arrays of one :class:`NStepBuffer`, ``S`` and ``A`` (int64, ``(R, n + 1)``),
+The buffer's layout, for compiled kernels (any n-step method can share it):
+the four arrays of an :class:`NStepBuffer`, ``S`` and ``A`` (int64, ``(R, n + 1)``),
 ``R`` (float64, ``(R, n + 1)``) and ``t`` (int64, ``(R,)``, the steps of each
 run's current episode). ``S_t`` and ``A_t`` live at slot ``t % (n + 1)``,
 ``R_{t+1}`` at slot ``(t + 1) % (n + 1)``. A kernel's step does, per active
@@ -41,7 +41,6 @@ All four arrays are updated in place (a kernel state may hold them).
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Iterator
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -54,12 +53,12 @@ from tdlab.validate import check_positive_int
 
 
 class NStepBuffer:
-    """The last ``n + 1`` states, actions and rewards of every run, circular.
+    """The last ``n + 1`` states, actions and rewards of every run, circular (the arrays kernels use).
 
     ``S_t`` and ``A_t`` live at slot ``t % (n + 1)``, ``R_{t+1}`` at slot
     ``(t + 1) % (n + 1)``; ``t`` counts the steps of each run's current
-    episode. The methods are the numpy side; compiled kernels use the arrays
-    with :func:`buffer_push` and :func:`buffer_return` (see the module docstring).
+    episode. Kernels write and read it with :func:`buffer_push` and
+    :func:`buffer_return` (see the module docstring).
 
     Args:
         runs: number of runs ``R``.
@@ -73,59 +72,10 @@ class NStepBuffer:
         self.A = np.zeros((runs, self.size), dtype=np.int64)
         self.R = np.zeros((runs, self.size))
         self.t = np.zeros(runs, dtype=np.int64)
-        self.runs = np.arange(runs)
-
-    def push(self, s: np.ndarray, a: np.ndarray, r: np.ndarray, active: np.ndarray) -> None:
-        """Store ``S_t, A_t`` and ``R_{t+1}`` of the ``active`` runs and advance their clocks.
-
-        Runs that are not active (they reached their episode target and wait at
-        the start of their next episode) keep an empty buffer.
-        """
-        rows = self.runs[active]
-        t = self.t[rows]
-        self.S[rows, t % self.size] = s[rows]
-        self.A[rows, t % self.size] = a[rows]
-        self.R[rows, (t + 1) % self.size] = r[rows]
-        self.t[rows] = t + 1
 
     def reset(self, idx: np.ndarray) -> None:
+        """Empty the buffers of runs ``idx`` (their episodes ended)."""
         self.t[idx] = 0
-
-    def state_action(self, rows: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """``(S_tau, A_tau)`` of runs ``rows``."""
-        slot = tau % self.size
-        return self.S[rows, slot], self.A[rows, slot]
-
-    def reward_sum(self, rows: np.ndarray, tau: np.ndarray, count: int, gamma: float) -> np.ndarray:
-        """``sum_{k < count} gamma^k R_{tau+1+k}`` for runs ``rows`` (``count <= n``)."""
-        k = np.arange(count)
-        slots = (tau[:, None] + 1 + k) % self.size
-        return self.R[rows[:, None], slots] @ (gamma**k)
-
-    def due(
-        self, terminated: np.ndarray, truncated: np.ndarray, active: np.ndarray
-    ) -> Iterator[tuple[np.ndarray, np.ndarray, int, np.ndarray]]:
-        """The updates the step just pushed makes possible, in the book's order.
-
-        Yields ``(rows, tau, count, bootstrap)``: runs ``rows`` update time
-        ``tau`` toward ``count`` rewards plus, where ``bootstrap``,
-        ``gamma^count`` times the value of the state just reached. First the
-        update whose ``n``-th reward just arrived (bootstrap unless the state
-        is terminal), then, for runs whose episode just ended, the pending ones
-        with shorter returns (bootstrap only after a truncation). The caller
-        updates its table between yields, so each update reads the table the
-        previous one left, as in the book.
-        """
-        n, T = self.n, self.t
-        m = (T >= n) & active
-        if m.any():
-            yield self.runs[m], T[m] - n, n, ~terminated[m]
-        done = (terminated | truncated) & active
-        if done.any():
-            for count in range(n - 1, 0, -1):  # tau = T - count, increasing
-                mm = done & (T >= count)
-                if mm.any():
-                    yield self.runs[mm], T[mm] - count, count, truncated[mm]
 
     def tables(self, prefix: str = "nstep_") -> dict[str, np.ndarray]:
         return {
