@@ -15,7 +15,9 @@ threshold is tightened until its V is within 1e-6, and the plain numpy VI is
 stopped by an oracle the moment it is within 1e-6 (a generous baseline).
 
 tdlab's ``gauss-seidel`` is value iteration with compiled in-place sweeps
-(numba, :mod:`tdlab.mdp.kernels`) in distance-to-goal order. numba's one-time
+(numba, :mod:`tdlab.mdp.kernels`) in distance-to-goal order;
+``gauss-seidel+self-loops`` is the same with ``solve_self_loops=True`` (each
+state's self-transition solved exactly in the sweep). numba's one-time
 cost per process (loading the cached kernels, or compiling them on a fresh
 cache) is paid by a warm-up call before the timed runs and reported on its own:
 child processes time the first call with a fresh ``NUMBA_CACHE_DIR`` and again
@@ -43,6 +45,8 @@ import scipy.sparse as sp
 
 ACCURACY = 1e-6
 GAMMA = 0.99
+#: tdlab's Gauss-Seidel value iteration with each state's self-transition solved exactly.
+GS_SELF_LOOPS = "gauss-seidel+self-loops"
 
 
 # ---------------------------------------------------------------------- models
@@ -186,19 +190,21 @@ def tdlab_solvers(
     from tdlab.mdp import solve
 
     out = {}
-    runs = {
-        "value-iteration": {"tol": 2 * ACCURACY},  # V within tol/2 of V*
-        "gauss-seidel": {"tol": 2 * ACCURACY},
-        "modified-policy-iteration": {"tol": 2 * ACCURACY},
-        "policy-iteration": {"tol": ACCURACY},  # stops once ||V^pi - V*|| <= 1e-6 is proven
+    runs: dict[str, tuple[str, dict[str, Any]]] = {
+        "value-iteration": ("value-iteration", {"tol": 2 * ACCURACY}),  # V within tol/2 of V*
+        "gauss-seidel": ("gauss-seidel", {"tol": 2 * ACCURACY}),
+        GS_SELF_LOOPS: ("gauss-seidel", {"tol": 2 * ACCURACY, "solve_self_loops": True}),
+        "modified-policy-iteration": ("modified-policy-iteration", {"tol": 2 * ACCURACY}),
+        # stops once ||V^pi - V*|| <= 1e-6 is proven
+        "policy-iteration": ("policy-iteration", {"tol": ACCURACY}),
     }
-    for method, kw in runs.items():
-        if method in skip:
+    for label, (method, kw) in runs.items():
+        if label in skip:
             continue
         t0 = time.perf_counter()
         res = solve(mdp, method, **kw)
         solve_s = time.perf_counter() - t0
-        out[method] = {
+        out[label] = {
             "build_s": build_s,
             "solve_s": solve_s,
             "total_s": build_s + solve_s,
@@ -208,7 +214,19 @@ def tdlab_solvers(
     return out
 
 
-_FIRST_CALL = """
+# Rows of 6 successors and a terminal state: the CSR sweep and the breadth-first order.
+_WIDE_MDP = """
+import numpy as np
+from tdlab.mdp import FiniteMDP
+P = np.zeros((2, 8, 8))
+P[:, 0, 0] = 1.0
+P[0, 1:, 0:6] = 1.0 / 6
+P[1, 1:, 1:7] = 1.0 / 6
+wide = FiniteMDP(P, -np.ones((2, 8)), 0.9, terminal=[0])
+"""
+
+_FIRST_CALL = (
+    """
 import time
 t0 = time.perf_counter()
 import numba  # noqa: F401
@@ -222,16 +240,25 @@ value_iteration(mdp, variant="gauss-seidel")
 t3 = time.perf_counter()
 evaluate_policy(mdp, np.array([1, 1]), method="gauss-seidel")
 t4 = time.perf_counter()
-print(t1 - t0, t3 - t2, t4 - t3)
 """
+    + _WIDE_MDP
+    + """
+t5 = time.perf_counter()
+value_iteration(wide, variant="gauss-seidel", solve_self_loops=True)
+t6 = time.perf_counter()
+print(t1 - t0, t3 - t2, t4 - t3, t6 - t5)
+"""
+)
 
 
 def compile_times() -> dict[str, Any]:
-    """First-call seconds of the two Gauss-Seidel kernels in fresh processes.
+    """First-call seconds of the Gauss-Seidel kernels in fresh processes.
 
     The first process gets an empty ``NUMBA_CACHE_DIR`` (it compiles and writes
     the cache), the second the filled one (it only loads). ``import numba`` is
-    timed apart from the first calls.
+    timed apart from the first calls: VI on the two-state model (the layout and
+    padded-sweep kernels), then evaluation there (the same kernels), then VI on
+    a model with wide rows and a terminal state (the CSR sweep, the order).
     """
     out: dict[str, Any] = {}
     with tempfile.TemporaryDirectory() as cache:
@@ -242,21 +269,33 @@ def compile_times() -> dict[str, Any]:
             )
             if proc.returncode != 0:
                 return {"failed": proc.stderr.strip().splitlines()[-1:]}
-            imp, vi, ev = (float(x) for x in proc.stdout.split())
-            out[label] = {"import_numba_s": imp, "vi_first_call_s": vi, "eval_first_call_s": ev}
+            imp, vi, ev, wide = (float(x) for x in proc.stdout.split())
+            out[label] = {
+                "import_numba_s": imp,
+                "vi_first_call_s": vi,
+                "eval_first_call_s": ev,
+                "wide_vi_first_call_s": wide,
+            }
     return out
 
 
 def warm_up() -> None:
-    """Load (or compile) the Gauss-Seidel kernels so the timed solves exclude numba's start."""
+    """Load (or compile) the Gauss-Seidel kernels so the timed solves exclude numba's start.
+
+    Two models: the two-state one (padded rows) and one with six successors a
+    row and a terminal state (CSR rows, the compiled breadth-first order).
+    """
     import numpy as np
 
     from tdlab.mdp import evaluate_policy, value_iteration
     from tdlab.mdp.examples import two_state_mdp
 
-    mdp = two_state_mdp()
-    value_iteration(mdp, variant="gauss-seidel")
-    evaluate_policy(mdp, np.array([1, 1]), method="gauss-seidel")
+    scope: dict[str, Any] = {}
+    exec(_WIDE_MDP, scope)
+    for mdp in (two_state_mdp(), scope["wide"]):
+        value_iteration(mdp, variant="gauss-seidel")
+        value_iteration(mdp, variant="gauss-seidel", solve_self_loops=True)
+        evaluate_policy(mdp, np.ones(mdp.num_states, dtype=int), method="gauss-seidel")
 
 
 def memory_bytes(mdp: Any) -> int:
@@ -298,10 +337,11 @@ def run_case(
     best = min(rows["tdlab"].items(), key=lambda kv: kv[1]["total_s"])
     rows["best_tdlab"] = best[0]
     rows["ratio_vs_plain"] = rows["plain-numpy-vi"]["total_s"] / best[1]["total_s"]
-    if "gauss-seidel" in rows["tdlab"]:
-        gs = rows["tdlab"]["gauss-seidel"]
-        rows["gauss_seidel_vs_plain"] = rows["plain-numpy-vi"]["total_s"] / gs["total_s"]
-        rows["gauss_seidel_vs_plain_solve_only"] = plain_s / gs["solve_s"]
+    for label, key in (("gauss-seidel", "gauss_seidel"), (GS_SELF_LOOPS, "gauss_seidel_self_loops")):
+        if label in rows["tdlab"]:
+            gs = rows["tdlab"][label]
+            rows[f"{key}_vs_plain"] = rows["plain-numpy-vi"]["total_s"] / gs["total_s"]
+            rows[f"{key}_vs_plain_solve_only"] = plain_s / gs["solve_s"]
     tb = rows["pymdptoolbox"]
     if "solve_s" in tb and tb.get("error", 1.0) <= ACCURACY:
         rows["ratio_vs_pymdptoolbox"] = (tb["build_s"] + tb["solve_s"]) / best[1]["total_s"]
@@ -315,16 +355,16 @@ def print_case(name: str, r: dict[str, Any]) -> None:
         f"\n{name}: {r['states']:,} states, {r['nnz']:,} nonzeros, P uses {r['P_bytes'] / 2**20:.1f} MiB (dense would be {r['dense_bytes'] / 2**30:.1f} GiB)"
     )
     print(
-        f"  {'contender':34s} {'build s':>8s} {'solve s':>8s} {'total s':>8s} {'iters':>7s} {'|V-V*|':>9s}"
+        f"  {'contender':40s} {'build s':>8s} {'solve s':>8s} {'total s':>8s} {'iters':>7s} {'|V-V*|':>9s}"
     )
     for method, m in r["tdlab"].items():
-        label = f"{method} (compiled)" if method == "gauss-seidel" else method
+        label = f"{method} (compiled)" if method.startswith("gauss-seidel") else method
         print(
-            f"  tdlab {label:28s} {m['build_s']:8.3f} {m['solve_s']:8.3f} {m['total_s']:8.3f} {m['iterations']:7d} {m['error']:9.1e}"
+            f"  tdlab {label:34s} {m['build_s']:8.3f} {m['solve_s']:8.3f} {m['total_s']:8.3f} {m['iterations']:7d} {m['error']:9.1e}"
         )
     p = r["plain-numpy-vi"]
     print(
-        f"  {'plain numpy VI (oracle stop)':34s} {r['tdlab']['value-iteration']['build_s']:8.3f} {p['solve_s']:8.3f} {p['total_s']:8.3f} {p['sweeps']:7d} {'<=1e-06':>9s}"
+        f"  {'plain numpy VI (oracle stop)':40s} {r['tdlab']['value-iteration']['build_s']:8.3f} {p['solve_s']:8.3f} {p['total_s']:8.3f} {p['sweeps']:7d} {'<=1e-06':>9s}"
     )
     tb = r["pymdptoolbox"]
     if "failed" in tb:
@@ -335,7 +375,7 @@ def print_case(name: str, r: dict[str, Any]) -> None:
         print(f"  pymdptoolbox: {tb['skipped']}")
     elif "solve_s" in tb:
         print(
-            f"  {'pymdptoolbox ValueIteration':34s} {tb['build_s']:8.3f} {tb['solve_s']:8.3f} {tb['build_s'] + tb['solve_s']:8.3f} {tb['sweeps']:7d} {tb['error']:9.1e}  (epsilon {tb['epsilon']:g})"
+            f"  {'pymdptoolbox ValueIteration':40s} {tb['build_s']:8.3f} {tb['solve_s']:8.3f} {tb['build_s'] + tb['solve_s']:8.3f} {tb['sweeps']:7d} {tb['error']:9.1e}  (epsilon {tb['epsilon']:g})"
         )
     if "timed_out_after_s" in tb:
         built = (
@@ -347,11 +387,12 @@ def print_case(name: str, r: dict[str, Any]) -> None:
             f"  pymdptoolbox ValueIteration: stopped after {tb['timed_out_after_s']:.0f} s ({built})"
         )
     print(f"  best tdlab ({r['best_tdlab']}) vs plain numpy VI: {r['ratio_vs_plain']:.1f}x")
-    if "gauss_seidel_vs_plain" in r:
-        print(
-            f"  tdlab gauss-seidel (compiled) vs plain numpy VI: {r['gauss_seidel_vs_plain']:.1f}x "
-            f"end to end, {r['gauss_seidel_vs_plain_solve_only']:.1f}x solve only"
-        )
+    for label, key in (("gauss-seidel", "gauss_seidel"), (GS_SELF_LOOPS, "gauss_seidel_self_loops")):
+        if f"{key}_vs_plain" in r:
+            print(
+                f"  tdlab {label} (compiled) vs plain numpy VI: {r[f'{key}_vs_plain']:.1f}x "
+                f"end to end, {r[f'{key}_vs_plain_solve_only']:.1f}x solve only"
+            )
     if "ratio_vs_pymdptoolbox" in r:
         print(f"  best tdlab vs pymdptoolbox: {r['ratio_vs_pymdptoolbox']:.0f}x")
     if "ratio_vs_pymdptoolbox_at_least" in r:
@@ -362,11 +403,15 @@ def print_compile(c: dict[str, Any]) -> None:
     if "failed" in c:
         print(f"\nfirst-call timing failed: {c['failed']}")
         return
-    print("\nnumba, first call in a new process (Gauss-Seidel VI kernel, then evaluation kernel):")
+    print(
+        "\nnumba, first call in a new process (Gauss-Seidel VI, then evaluation, then VI on"
+        " wide rows with a terminal state):"
+    )
     for label, m in c.items():
         print(
             f"  {label:12s} import numba {m['import_numba_s']:.2f} s, VI first call "
-            f"{m['vi_first_call_s']:.2f} s, evaluation first call {m['eval_first_call_s']:.2f} s"
+            f"{m['vi_first_call_s']:.2f} s, evaluation first call {m['eval_first_call_s']:.2f} s, "
+            f"wide-row VI first call {m['wide_vi_first_call_s']:.2f} s"
         )
 
 

@@ -192,24 +192,25 @@ def _layout_counts(
 ) -> np.ndarray:
     """Kept entries per output row ``i*A + a`` (live positions only).
 
-    Source rows are read in storage order and the counts scattered: reading
-    them in sweep order instead made every row a cache miss (60 ms on the maze).
+    States are visited in index order, so the ``A`` source rows ``a*S + s`` are
+    read as ``A`` sequential streams, and the ``A`` output rows of a state,
+    which lie side by side, are written together.
     """
     counts = np.zeros(num_live * num_actions, dtype=np.int64)
-    for src in range(num_actions * num_states):
-        a = src // num_states
-        state = src - a * num_states
+    for state in range(num_states):
         i = position[state]
         if i >= num_live:
             continue
-        p = _self_probability(P_indptr, P_indices, P_data, src, state)
-        solve = solve_self_loops and gamma * p < 1.0
-        c = 0
-        for k in range(P_indptr[src], P_indptr[src + 1]):
-            pos = position[P_indices[k]]
-            if P_data[k] != 0.0 and pos < num_live and not (solve and pos == i):
-                c += 1
-        counts[i * num_actions + a] = c
+        for a in range(num_actions):
+            src = a * num_states + state
+            p = _self_probability(P_indptr, P_indices, P_data, src, state)
+            solve = solve_self_loops and gamma * p < 1.0
+            c = 0
+            for k in range(P_indptr[src], P_indptr[src + 1]):
+                pos = position[P_indices[k]]
+                if P_data[k] != 0.0 and pos < num_live and not (solve and pos == i):
+                    c += 1
+            counts[i * num_actions + a] = c
     return counts
 
 
@@ -231,38 +232,42 @@ def _layout_fill(
     upper_rows: np.ndarray,
     upper_any: np.ndarray,
 ) -> None:
-    """Write the kept entries (``width > 0``: padded rows of that width; 0: CSR at ``starts``)."""
+    """Write the kept entries (``width > 0``: padded rows of that width; 0: CSR at ``starts``).
+
+    The same visiting order as :func:`_layout_counts` (the order of the sweep
+    instead made every source row a cache miss: 88 ms on the maze against 25).
+    """
     num_actions, num_states = R_sa.shape
-    upper_any[:] = 0.0
-    for src in range(num_actions * num_states):
-        a = src // num_states
-        state = src - a * num_states
+    for state in range(num_states):
         i = position[state]
         if i >= num_live:
             continue
-        out = i * num_actions + a
-        p = _self_probability(P_indptr, P_indices, P_data, src, state)
-        solve = solve_self_loops and gamma * p < 1.0
-        scale = 1.0 / (1.0 - gamma * p) if solve else 1.0
-        r[out] = R_sa[a, state] * scale
-        k_out = out * width if width > 0 else starts[out]
-        if width > 0:
-            for j in range(width):  # padding: weight 0 on the row's own state
-                cols[k_out + j] = i
-                weights[k_out + j] = 0.0
-        u = 0.0
-        for k in range(P_indptr[src], P_indptr[src + 1]):
-            pos = position[P_indices[k]]
-            if P_data[k] == 0.0 or pos >= num_live or (solve and pos == i):
-                continue
-            cols[k_out] = pos
-            weights[k_out] = gamma * P_data[k] * scale
-            k_out += 1
-            if pos >= i:
-                u += gamma * P_data[k]
-        upper_rows[out] = u
-        if u * scale > upper_any[i]:
-            upper_any[i] = u * scale
+        u_max = 0.0
+        for a in range(num_actions):
+            src = a * num_states + state
+            out = i * num_actions + a
+            p = _self_probability(P_indptr, P_indices, P_data, src, state)
+            solve = solve_self_loops and gamma * p < 1.0
+            scale = 1.0 / (1.0 - gamma * p) if solve else 1.0
+            r[out] = R_sa[a, state] * scale
+            k_out = out * width if width > 0 else starts[out]
+            if width > 0:
+                for j in range(width):  # padding: weight 0 on the row's own state
+                    cols[k_out + j] = i
+                    weights[k_out + j] = 0.0
+            u = 0.0
+            for k in range(P_indptr[src], P_indptr[src + 1]):
+                pos = position[P_indices[k]]
+                if P_data[k] == 0.0 or pos >= num_live or (solve and pos == i):
+                    continue
+                cols[k_out] = pos
+                weights[k_out] = gamma * P_data[k] * scale
+                k_out += 1
+                if pos >= i:
+                    u += gamma * P_data[k]
+            upper_rows[out] = u
+            u_max = max(u_max, u * scale)
+        upper_any[i] = u_max
 
 
 @njit(cache=True)

@@ -307,6 +307,10 @@ def evaluate_policy(
     >>> np.round(res.V, 6)  # V(0) = 1 / (1 - 0.81), V(1) = 0.9 V(0)
     array([5.263158, 4.736842])
     """
+    if solve_self_loops and method != "gauss-seidel":
+        raise ConfigError(
+            f"solve_self_loops=True needs method='gauss-seidel' (got method={method!r})."
+        )
     t0 = time.perf_counter()
     pi = mdp.as_stochastic(policy)
     if mdp.gamma == 1.0:
@@ -317,10 +321,6 @@ def evaluate_policy(
     if method not in ("iterative", "gauss-seidel"):
         raise UnknownNameError(
             f"unknown evaluation method {method!r}; use 'exact', 'iterative' or 'gauss-seidel'."
-        )
-    if solve_self_loops and method != "gauss-seidel":
-        raise ConfigError(
-            f"solve_self_loops=True needs method='gauss-seidel' (got method={method!r})."
         )
     _check_tol(tol, max_iter)
     g = mdp.gamma
