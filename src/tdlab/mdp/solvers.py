@@ -12,14 +12,19 @@ Solvers and their stopping rules (``tol`` is the accuracy asked for):
   greedy policy is ``tol``-optimal and ``||V_{k+1} - V*|| < tol / 2``
   (Puterman 1994, Thm 6.3.1). ``variant="gauss-seidel"`` updates one state at
   a time in place, in order of distance to a terminal state, so values flow
-  from the goal outward within one sweep (Puterman Section 6.3.3, Thm 6.3.4:
-  same stopping rule and bound). The rule stays valid for in-place sweeps in
-  any order: if ``w`` is what the update of ``s`` read (new values of the
-  states before ``s``, old ones after), ``|v_{k+1} - w| <= |v_{k+1} - v_k|``
-  entrywise, so the Bellman residual obeys ``||B v_{k+1} - v_{k+1}|| <= gamma
-  ||v_{k+1} - v_k||``, exactly the inequality the Jacobi proof uses; hence
-  ``||v_{k+1} - V*|| <= gamma delta / (1 - gamma)`` and the greedy policy loses
-  at most ``2 gamma delta / (1 - gamma)``.
+  from the goal outward within one sweep (Puterman Section 6.3.3, Thm 6.3.4).
+  For in-place sweeps in any order, if ``w`` is what the update of ``s`` read
+  (new values of the states before ``s``, old ones after), ``|v_{k+1} - w| <=
+  |v_{k+1} - v_k|`` entrywise, so the Bellman residual obeys ``||B v_{k+1} -
+  v_{k+1}|| <= gamma ||v_{k+1} - v_k||``, the inequality the Jacobi proof
+  uses. The sweeps bound that residual more tightly, state by state, by the
+  weight of the stale values each update read (:func:`tdlab.mdp.kernels.residual_bound`),
+  and stop once the bound ``eps`` gives ``eps / (1 - gamma) < tol / 2``:
+  Puterman Thm 6.3.1's residual bounds ``||v - V*|| <= eps / (1 - gamma)``
+  and a greedy-policy loss ``<= 2 eps / (1 - gamma)`` hold for any ``v``, and
+  ``eps <= gamma delta``, so this never stops later than the Jacobi rule.
+  ``solve_self_loops=True`` also solves each state's self-transition exactly
+  in the sweep (Puterman Section 6.3.3), with the same fixed point and bounds.
 * :func:`policy_iteration` (Howard 1960): exact evaluation by a sparse linear
   solve, greedy improvement that keeps the incumbent action on ties, stops when
   the policy is stable (exactly optimal).
@@ -29,7 +34,8 @@ Solvers and their stopping rules (``tol`` is the accuracy asked for):
   with a time-dependent policy. A Gymnasium ``TimeLimit`` makes a problem
   finite-horizon, and its optimum can differ from the discounted one.
 * :func:`evaluate_policy`: ``V^pi`` of a deterministic ``(S,)`` or stochastic
-  ``(S, A)`` policy, exactly, by Jacobi sweeps or by in-place Gauss-Seidel sweeps.
+  ``(S, A)`` policy, exactly, by Jacobi sweeps or by in-place Gauss-Seidel
+  sweeps (over the rows of ``P_pi``, with the same residual bound).
 
 With ``gamma = 1`` there is no contraction, so the bound is not available
 (``bound`` is None); the MDP must let every state reach a terminal state, and
@@ -505,7 +511,8 @@ def value_iteration(
             (1 - gamma P(s|s,a))``. Same fixed point V*, still a gamma-contraction
             (each action's weights sum to ``gamma (1 - p) / (1 - gamma p) <= gamma``),
             and far fewer sweeps where actions often leave the state unchanged
-            (walls): 90 sweeps instead of 327 on the 100k-state slippery maze.
+            (walls): 81 sweeps instead of 295 on the 100k-state slippery maze
+            at tol 2e-6.
             Off by default, so that the sweeps are the textbook ones sweep for
             sweep (pymdptoolbox's ValueIterationGS).
 
@@ -517,9 +524,10 @@ def value_iteration(
     < tol / 2`` and the greedy policy loses at most ``2 eps / (1 - gamma) < tol``
     (Puterman Thm 6.3.1's residual bounds, which hold for any V). ``eps <=
     gamma delta``, so this never stops later than the Jacobi rule on the change
-    ``delta``, and it stops sooner when few of the values read were stale
-    (72 sweeps instead of 90 on the maze). With gamma = 1 the sweeps stop at a
-    change below ``tol``.
+    ``delta``, and it stops sooner when few of the values read were stale (on
+    the maze ``eps`` is 0.2 ``delta``: 81 sweeps instead of 90 with the
+    self-loops solved, 295 instead of 327 without). With gamma = 1 the sweeps
+    stop at a change below ``tol``.
 
     Returns:
         A :class:`SolveResult` with ``bound`` = the guaranteed policy loss.
