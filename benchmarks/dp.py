@@ -23,7 +23,9 @@ cache) is paid by a warm-up call before the timed runs and reported on its own:
 child processes time the first call with a fresh ``NUMBA_CACHE_DIR`` and again
 with that cache filled.
 
-Run: ``python benchmarks/dp.py`` (``--quick`` for small models, ``--json``).
+Run: ``python benchmarks/dp.py`` (``--quick`` for small models, ``--json``,
+``--repeat N`` to keep the fastest of N builds and runs of each contender,
+which a shared machine needs: one run's timings there can be off by 2x).
 pymdptoolbox runs in a subprocess with a time limit (``--toolbox-timeout``)
 since its constructor alone validates the model state by state.
 """
@@ -185,8 +187,9 @@ def pymdptoolbox_vi(
 
 
 def tdlab_solvers(
-    build_s: float, mdp: Any, v_star: np.ndarray, skip: tuple[str, ...] = ()
+    build_s: float, mdp: Any, v_star: np.ndarray, skip: tuple[str, ...] = (), repeat: int = 1
 ) -> dict[str, dict[str, Any]]:
+    """Each contender ``repeat`` times (policy iteration once: it is slow); the fastest solve counts."""
     from tdlab.mdp import solve
 
     out = {}
@@ -201,9 +204,11 @@ def tdlab_solvers(
     for label, (method, kw) in runs.items():
         if label in skip:
             continue
-        t0 = time.perf_counter()
-        res = solve(mdp, method, **kw)
-        solve_s = time.perf_counter() - t0
+        solve_s = np.inf
+        for _ in range(1 if method == "policy-iteration" else repeat):
+            t0 = time.perf_counter()
+            res = solve(mdp, method, **kw)
+            solve_s = min(solve_s, time.perf_counter() - t0)
         out[label] = {
             "build_s": build_s,
             "solve_s": solve_s,
@@ -312,6 +317,7 @@ def run_case(
     arrays: tuple[list, np.ndarray],
     timeout: float,
     skip: tuple[str, ...] = (),
+    repeat: int = 1,
 ) -> dict[str, Any]:
     from tdlab.mdp import policy_iteration
 
@@ -326,8 +332,11 @@ def run_case(
         "P_bytes": memory_bytes(mdp),
         "dense_bytes": 8 * mdp.num_actions * mdp.num_states**2,
     }
-    rows["tdlab"] = tdlab_solvers(build_s, mdp, v_star, skip)
-    plain_s, plain_sweeps = plain_numpy_vi(P, R, mdp.gamma, live, v_star)
+    rows["tdlab"] = tdlab_solvers(build_s, mdp, v_star, skip, repeat)
+    plain_s = np.inf
+    for _ in range(repeat):
+        t, plain_sweeps = plain_numpy_vi(P, R, mdp.gamma, live, v_star)
+        plain_s = min(plain_s, t)
     rows["plain-numpy-vi"] = {
         "total_s": build_s + plain_s,
         "solve_s": plain_s,
@@ -337,7 +346,10 @@ def run_case(
     best = min(rows["tdlab"].items(), key=lambda kv: kv[1]["total_s"])
     rows["best_tdlab"] = best[0]
     rows["ratio_vs_plain"] = rows["plain-numpy-vi"]["total_s"] / best[1]["total_s"]
-    for label, key in (("gauss-seidel", "gauss_seidel"), (GS_SELF_LOOPS, "gauss_seidel_self_loops")):
+    for label, key in (
+        ("gauss-seidel", "gauss_seidel"),
+        (GS_SELF_LOOPS, "gauss_seidel_self_loops"),
+    ):
         if label in rows["tdlab"]:
             gs = rows["tdlab"][label]
             rows[f"{key}_vs_plain"] = rows["plain-numpy-vi"]["total_s"] / gs["total_s"]
@@ -387,7 +399,10 @@ def print_case(name: str, r: dict[str, Any]) -> None:
             f"  pymdptoolbox ValueIteration: stopped after {tb['timed_out_after_s']:.0f} s ({built})"
         )
     print(f"  best tdlab ({r['best_tdlab']}) vs plain numpy VI: {r['ratio_vs_plain']:.1f}x")
-    for label, key in (("gauss-seidel", "gauss_seidel"), (GS_SELF_LOOPS, "gauss_seidel_self_loops")):
+    for label, key in (
+        ("gauss-seidel", "gauss_seidel"),
+        (GS_SELF_LOOPS, "gauss_seidel_self_loops"),
+    ):
         if f"{key}_vs_plain" in r:
             print(
                 f"  tdlab {label} (compiled) vs plain numpy VI: {r[f'{key}_vs_plain']:.1f}x "
@@ -425,11 +440,24 @@ def main(argv: list[str] | None = None) -> int:
         help="seconds allowed to pymdptoolbox per model",
     )
     ap.add_argument("--json", action="store_true", help="print one JSON object instead of tables")
+    ap.add_argument(
+        "--repeat",
+        type=int,
+        default=1,
+        help="build each model and run each contender this many times and keep the fastest "
+        "(policy iteration and pymdptoolbox run once); on a shared machine 3 or more",
+    )
     args = ap.parse_args(argv)
+    if args.repeat < 1:
+        ap.error(f"--repeat must be a positive integer, got {args.repeat}.")
+    repeat = args.repeat
     side, S_rand = (61, 2000) if args.quick else (447, 20_000)
     results: dict[str, Any] = {"compile": compile_times()}
     warm_up()
-    mdp, build_s = build_maze(side)
+    build_s = np.inf
+    for _ in range(repeat):
+        mdp, t = build_maze(side)
+        build_s = min(build_s, t)
     P = [sp.csr_matrix(mdp.P(a)) for a in range(mdp.num_actions)]
     # Modified PI with m = 20 needs tens of thousands of sweeps on the long maze
     # corridors (measured: residual 3e-3 after 200 steps and 4.4 s), so it is left out there.
@@ -440,12 +468,23 @@ def main(argv: list[str] | None = None) -> int:
         (P, mdp.R_sa),
         args.toolbox_timeout,
         skip=("modified-policy-iteration",),
+        repeat=repeat,
     )
-    mdp, build_s, arrays = build_random(S_rand, 4, 10)
-    results["random"] = run_case("random", mdp, build_s, arrays, args.toolbox_timeout)
+    build_s = np.inf
+    for _ in range(repeat):
+        mdp, t, arrays = build_random(S_rand, 4, 10)
+        build_s = min(build_s, t)
+    results["random"] = run_case(
+        "random", mdp, build_s, arrays, args.toolbox_timeout, repeat=repeat
+    )
+    results["repeat"] = repeat
     if args.json:
         print(json.dumps(results))
     else:
+        if repeat > 1:
+            print(
+                f"(fastest of {repeat} builds and of {repeat} runs of each contender but policy iteration)"
+            )
         for name in ("maze", "random"):
             print_case(name, results[name])
         print_compile(results["compile"])

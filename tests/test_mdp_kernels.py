@@ -191,12 +191,16 @@ def test_tol_is_honoured_against_scipys_exact_solve(k, solve_self_loops):
     v_star = exact_policy_values(mdp, star.policy)
     assert bellman_residual(mdp, v_star) < 1e-10  # so it is V*
     for tol in (1e-1, 1e-4, 1e-8):
-        res = value_iteration(mdp, tol=tol, variant="gauss-seidel", solve_self_loops=solve_self_loops)
+        res = value_iteration(
+            mdp, tol=tol, variant="gauss-seidel", solve_self_loops=solve_self_loops
+        )
         assert res.converged and res.bound is not None and res.bound < tol
         assert np.max(np.abs(res.V - v_star)) <= res.bound / 2
         loss = np.max(v_star - exact_policy_values(mdp, res.policy))
         assert loss <= res.bound
-        ev = evaluate_policy(mdp, star.policy, "gauss-seidel", tol=tol, solve_self_loops=solve_self_loops)
+        ev = evaluate_policy(
+            mdp, star.policy, "gauss-seidel", tol=tol, solve_self_loops=solve_self_loops
+        )
         assert ev.converged and ev.bound is not None and ev.bound < tol
         assert np.max(np.abs(ev.V - v_star)) <= ev.bound
 
@@ -226,19 +230,25 @@ def test_residual_rule_stops_no_later_than_the_change_rule():
             tol=1e-7,
             variant="gauss-seidel",
             solve_self_loops=solve_self_loops,
-            callback=lambda k, V, d: deltas.append(d),
+            callback=lambda k, V, d, seen=deltas: seen.append(d),
         )
+        assert res.converged and res.iterations == len(deltas)
+        # The change rule (delta < tol (1 - gamma) / (2 gamma)) did not hold before the last sweep.
         thr = 1e-7 * (1 - 0.97) / (2 * 0.97)
-        first = next(i for i, d in enumerate(deltas) if d < thr) + 1 if min(deltas) < thr else None
-        assert first is None or res.iterations <= first
-        assert res.iterations == len(deltas)
+        assert all(d >= thr for d in deltas[:-1])
 
 
 def test_self_loops_option_is_refused_outside_gauss_seidel_with_one_sentence():
     mdp = sticky_chain()
-    with pytest.raises(ConfigError, match=r"^solve_self_loops=True needs variant='gauss-seidel' \(got variant='jacobi'\)\.$"):
+    with pytest.raises(
+        ConfigError,
+        match=r"^solve_self_loops=True needs variant='gauss-seidel' \(got variant='jacobi'\)\.$",
+    ):
         value_iteration(mdp, solve_self_loops=True)
-    with pytest.raises(ConfigError, match=r"^solve_self_loops=True needs method='gauss-seidel' \(got method='exact'\)\.$"):
+    with pytest.raises(
+        ConfigError,
+        match=r"^solve_self_loops=True needs method='gauss-seidel' \(got method='exact'\)\.$",
+    ):
         evaluate_policy(mdp, np.zeros(3, dtype=int), solve_self_loops=True)
     with pytest.raises(ConfigError, match=r"value-iteration does not take solve_self_loops"):
         solve(mdp, "value-iteration", solve_self_loops=True)
