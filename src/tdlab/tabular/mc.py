@@ -103,28 +103,32 @@ class EpisodeBuffer:
 
     Row ``i`` holds run ``i``'s steps ``0 .. length[i] - 1`` (the kernels append
     to it); :meth:`grow` doubles the capacity. Entries past ``length`` are
-    stale and never read.
+    stale and never read. ``s``, ``a`` are views of ``ints`` ``(2, R, L)``,
+    ``r``, ``b`` of ``floats`` ``(2, R, L)``: the kernel state holds two arrays.
     """
 
     def __init__(self, runs: int, capacity: int = 64) -> None:
-        self.s = np.zeros((runs, capacity), dtype=np.int64)
-        self.a = np.zeros((runs, capacity), dtype=np.int64)
-        self.r = np.zeros((runs, capacity))
-        self.b = np.ones((runs, capacity))
         self.length = np.zeros(runs, dtype=np.int64)
+        self._set(np.zeros((2, runs, capacity), dtype=np.int64), np.zeros((2, runs, capacity)))
+        self.b[:] = 1.0
+
+    def _set(self, ints: np.ndarray, floats: np.ndarray) -> None:
+        self.ints, self.floats = ints, floats
+        self.s, self.a = ints[0], ints[1]
+        self.r, self.b = floats[0], floats[1]
 
     @property
     def capacity(self) -> int:
-        return int(self.s.shape[1])
+        return int(self.ints.shape[2])
 
     def grow(self) -> None:
         """Double the capacity, keeping the contents."""
-        cap = self.capacity
-        for name in ("s", "a", "r", "b"):
-            old = getattr(self, name)
-            new = np.zeros((old.shape[0], 2 * cap), dtype=old.dtype)
-            new[:, :cap] = old
-            setattr(self, name, new)
+        _, R, cap = self.ints.shape
+        ints = np.zeros((2, R, 2 * cap), dtype=np.int64)
+        floats = np.ones((2, R, 2 * cap))
+        ints[:, :, :cap] = self.ints
+        floats[:, :, :cap] = self.floats
+        self._set(ints, floats)
 
     def tables(self) -> dict[str, np.ndarray]:
         L = max(1, int(self.length.max(initial=0)))  # only the filled part needs saving
@@ -137,32 +141,29 @@ class EpisodeBuffer:
         }
 
     def load_tables(self, d: dict[str, Any]) -> None:
-        """Restore :meth:`tables` (new arrays: the owner remakes its kernel state)."""
+        """Restore :meth:`tables`: new arrays (the owner remakes its kernel state), same ``length``."""
         L = np.asarray(d["ep_s"]).shape[1]
         cap = max(64, 1 << int(np.ceil(np.log2(max(L, 1)))))
-        runs = self.s.shape[0]
-        for name, key, dtype in (
-            ("s", "ep_s", np.int64),
-            ("a", "ep_a", np.int64),
-            ("r", "ep_r", np.float64),
-            ("b", "ep_b", np.float64),
-        ):
-            arr = np.zeros((runs, cap), dtype=dtype)
-            if name == "b":
-                arr[:] = 1.0
-            arr[:, :L] = np.asarray(d[key], dtype=dtype)
-            setattr(self, name, arr)
-        self.length = np.array(d["ep_length"], dtype=np.int64)
+        R = self.length.size
+        ints = np.zeros((2, R, cap), dtype=np.int64)
+        floats = np.ones((2, R, cap))
+        ints[0, :, :L], ints[1, :, :L] = d["ep_s"], d["ep_a"]
+        floats[0, :, :L], floats[1, :, :L] = d["ep_r"], d["ep_b"]
+        self._set(ints, floats)
+        self.length[...] = d["ep_length"]
 
 
 # ---------------------------------------------------------------------- kernel state
 class MCKernelState(NamedTuple):
     """The per-run state of the Monte Carlo learners in the compiled engine.
 
-    Arrays a kind does not use are ``(1,)``-sized placeholders of the right
-    dimension, so every kind shares one compiled engine. ``R`` runs, ``S``
-    states, ``A`` actions, ``K`` the keys averaged over (``S``, or ``S * A``
-    for control), ``L`` the buffers' capacity.
+    ``R`` runs, ``S`` states, ``A`` actions, ``K`` the keys averaged over
+    (``S``, or ``S * A`` for control), ``L`` the buffers' capacity. Arrays a
+    kind does not use are size-1 placeholders of the right dimension, so every
+    kind shares one compiled engine. Per-run vectors are stacked into a few
+    arrays on purpose: numba updates the reference count of every array of a
+    tuple it passes around, which cost a microsecond an episode with one
+    array per vector.
     """
 
     kind: int  # PREDICTION, CONTROL_ES, CONTROL_SOFT, OFF_POLICY_CONTROL, OFF_POLICY_PREDICTION
@@ -175,29 +176,26 @@ class MCKernelState(NamedTuple):
     table: np.ndarray  # (R, K) what MC averages: V (prediction) or Q flattened (on-policy control)
     counts: np.ndarray  # (R, K) visit counts of sample averages
     C: np.ndarray  # (R, S, A) off-policy control's cumulative weights
-    G_rho: np.ndarray  # (R, S) off-policy prediction's sum rho G
-    W_sum: np.ndarray  # (R, S) its sum rho
-    N_is: np.ndarray  # (R, S) its visit count
-    act_cum: np.ndarray  # (S, A) cumulative probabilities of the fixed policy that acts
+    is_sums: np.ndarray  # (3, R, S) off-policy prediction's sum rho G, sum rho, visit count
+    act_cum: np.ndarray  # (S, A) running sums of the fixed policy that acts (prediction)
     ratio: np.ndarray  # (S, A) pi / b (off-policy prediction)
     es_states: np.ndarray  # (k,) the states exploring starts draw from
-    ep_s: np.ndarray  # (R, L) the episode buffers
-    ep_a: np.ndarray
-    ep_r: np.ndarray
-    ep_b: np.ndarray
+    ep_i: np.ndarray  # (2, R, L) int64 episode buffers: S_t, A_t
+    ep_f: np.ndarray  # (2, R, L) float64 episode buffers: R_{t+1}, b(A_t|S_t)
     length: np.ndarray  # (R,) steps in each run's buffer
-    last_s2: np.ndarray  # (R,) the state the last step reached
-    last_trunc: np.ndarray  # (R,) whether the last step was truncated
-    last_alpha: np.ndarray  # (R,) alpha of the last step
-    last_eps: np.ndarray  # (R,) epsilon of the last step
-    b_next: np.ndarray  # (R,) b(A|S) of each run's pending action (off-policy control)
-    idx: np.ndarray  # scratch (R,) int64
-    at: np.ndarray  # scratch (R,) int64
-    greedy: np.ndarray  # scratch (R,) int64
-    occ: np.ndarray  # scratch (K,) int64, zero between episodes
+    run_i: np.ndarray  # (5, R) int64: last S', last truncated (0/1), scratch x3
+    run_f: np.ndarray  # (3, R) float64: last alpha, last epsilon, b(A|S) of the pending action
+    occ: np.ndarray  # (K,) int64 scratch, zero between episodes
+
+
+# Rows of run_i and run_f.
+_LAST_S2, _LAST_TRUNC, _IDX, _AT, _GREEDY = 0, 1, 2, 3, 4
+_LAST_ALPHA, _LAST_EPS, _B_NEXT = 0, 1, 2
 
 
 # ---------------------------------------------------------------------- compiled pieces
+# Helpers take arrays, not the state: code that passes the state across
+# branches makes numba update the reference count of each of its arrays.
 @njit(cache=True)
 def _row_max(Q: np.ndarray, i: int, x: int) -> float:
     m = -np.inf
@@ -261,176 +259,188 @@ def _visit(table, counts, averages, i, key, G, alpha):  # type: ignore[no-untype
 
 
 @njit(cache=True)
-def _key(algo, i, t):  # type: ignore[no-untyped-def]
-    if algo.kind == PREDICTION or algo.kind == OFF_POLICY_PREDICTION:
-        return algo.ep_s[i, t]
-    return algo.ep_s[i, t] * algo.Q.shape[2] + algo.ep_a[i, t]
+def _is_value(is_sums, weighted, v_init, i, x):  # type: ignore[no-untyped-def]
+    # The importance-sampling estimate of V(x): v_init while its denominator is 0.
+    den = is_sums[1, i, x] if weighted else is_sums[2, i, x]
+    return is_sums[0, i, x] / den if den > 0 else v_init
 
 
 @njit(cache=True)
-def _is_value(algo, i, x):  # type: ignore[no-untyped-def]
-    den = algo.W_sum[i, x] if algo.weighted else algo.N_is[i, x]
-    return algo.G_rho[i, x] / den if den > 0 else algo.v_init
+def _flat_key(ep_i, i, t, mult):  # type: ignore[no-untyped-def]
+    return ep_i[0, i, t] if mult == 0 else ep_i[0, i, t] * mult + ep_i[1, i, t]
 
 
 @njit(cache=True)
-def _on_policy_episode(algo, i, gamma):  # type: ignore[no-untyped-def]
-    """S&B 5.1 / 5.3 / 5.4 (and constant-alpha MC) for run ``i``'s buffered episode."""
-    T = algo.length[i]
-    G = 0.0
-    if algo.last_trunc[i]:
-        x = algo.last_s2[i]
-        if algo.kind == PREDICTION:
-            G = algo.table[i, x]
-        elif algo.kind == CONTROL_ES:
-            G = _row_max(algo.Q, i, x)
-        else:
-            G = _eps_greedy_value(algo.Q, i, x, algo.last_eps[i])
-    occ = algo.occ
-    if algo.first_visit:
+def _on_policy_episode(ep_i, ep_f, T, i, G, gamma, alpha, mult, table, counts, averages, first_visit, occ):  # type: ignore[no-untyped-def]  # fmt: skip
+    """S&B 5.1 / 5.3 / 5.4 (and constant-alpha MC): the backward loop over one episode.
+
+    ``G`` enters as the tail (0, or the bootstrapped value after a
+    truncation); the key of a step is ``S_t * mult + A_t`` (control, ``mult =
+    A``: the flat index into Q) or ``S_t`` (prediction, ``mult = 0``).
+    """
+    if first_visit:
         for t in range(T):
-            occ[_key(algo, i, t)] += 1
-    alpha = algo.last_alpha[i]
+            occ[_flat_key(ep_i, i, t, mult)] += 1
     for t in range(T - 1, -1, -1):
-        G = gamma * G + algo.ep_r[i, t]
-        key = _key(algo, i, t)
-        if algo.first_visit:
+        G = gamma * G + ep_f[0, i, t]
+        key = _flat_key(ep_i, i, t, mult)
+        if first_visit:
             occ[key] -= 1
             if occ[key] > 0:  # an earlier visit in this episode: not the first
                 continue
-        _visit(algo.table, algo.counts, algo.averages, i, key, G, alpha)
+        _visit(table, counts, averages, i, key, G, alpha)
 
 
 @njit(cache=True)
-def _off_policy_control_episode(algo, i, gamma):  # type: ignore[no-untyped-def]
-    """S&B 5.7's backward loop for run ``i``, stopped at the first non-greedy action."""
-    Q, C = algo.Q, algo.C
-    T = algo.length[i]
-    G = _row_max(Q, i, algo.last_s2[i]) if algo.last_trunc[i] else 0.0
+def _off_policy_control_episode(ep_i, ep_f, T, i, G, gamma, Q, C):  # type: ignore[no-untyped-def]
+    """S&B 5.7's backward loop over one episode, stopped at the first non-greedy action."""
     W = 1.0
     for t in range(T - 1, -1, -1):
-        G = gamma * G + algo.ep_r[i, t]
-        x, a = algo.ep_s[i, t], algo.ep_a[i, t]
+        G = gamma * G + ep_f[0, i, t]
+        x, a = ep_i[0, i, t], ep_i[1, i, t]
         C[i, x, a] += W
         Q[i, x, a] += W / C[i, x, a] * (G - Q[i, x, a])
         if a != _argmax_lowest(Q, i, x):
             break
-        W /= algo.ep_b[i, t]
+        W /= ep_f[1, i, t]
 
 
 @njit(cache=True)
-def _off_policy_prediction_episode(algo, i, gamma):  # type: ignore[no-untyped-def]
-    """S&B 5.5 / 5.6: add rho_{t:T-1} G_t and rho_{t:T-1} of (first) visits to the sums."""
-    T = algo.length[i]
-    G = _is_value(algo, i, algo.last_s2[i]) if algo.last_trunc[i] else 0.0
-    occ = algo.occ
-    if algo.first_visit:
+def _off_policy_prediction_episode(ep_i, ep_f, T, i, G, gamma, ratio, is_sums, first_visit, occ):  # type: ignore[no-untyped-def]  # fmt: skip
+    """S&B 5.5 / 5.6: add rho_{t:T-1} G_t, rho_{t:T-1} and 1 of the (first) visits to the sums."""
+    if first_visit:
         for t in range(T):
-            occ[algo.ep_s[i, t]] += 1
+            occ[ep_i[0, i, t]] += 1
     rho = 1.0
     for t in range(T - 1, -1, -1):
-        G = gamma * G + algo.ep_r[i, t]
-        x = algo.ep_s[i, t]
-        rho *= algo.ratio[x, algo.ep_a[i, t]]  # every step's ratio enters, first visit or not
-        if algo.first_visit:
+        G = gamma * G + ep_f[0, i, t]
+        x = ep_i[0, i, t]
+        rho *= ratio[x, ep_i[1, i, t]]  # every step's ratio enters, first visit or not
+        if first_visit:
             occ[x] -= 1
             if occ[x] > 0:
                 continue
-        algo.G_rho[i, x] += rho * G
-        algo.W_sum[i, x] += rho
-        algo.N_is[i, x] += 1.0
+        is_sums[0, i, x] += rho * G
+        is_sums[1, i, x] += rho
+        is_sums[2, i, x] += 1.0
 
 
 @njit(cache=True)
-def _act(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
+def _act(kind, Q, act_cum, run_i, run_f, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
     # The behaviour policy's actions of runs idx in states into out[idx[j]].
-    kind = algo.kind
     if kind == PREDICTION or kind == OFF_POLICY_PREDICTION:
         for j in range(idx.size):
-            out[idx[j]] = sample_action(algo.act_cum, states[j], st)
+            out[idx[j]] = sample_action(act_cum, states[j], st)
     elif kind == CONTROL_ES:
         for j in range(idx.size):
-            out[idx[j]] = _greedy_random(algo.Q, idx[j], states[j], st)
+            out[idx[j]] = _greedy_random(Q, idx[j], states[j], st)
     else:
-        kernels.select_epsilon_greedy(algo.Q, algo.Q, False, idx, states, eps, st, algo.greedy, out)
+        kernels.select_epsilon_greedy(Q, Q, False, idx, states, eps, st, run_i[_GREEDY], out)
         if kind == OFF_POLICY_CONTROL:
             for j in range(idx.size):
                 i = idx[j]
-                algo.b_next[i] = _eps_greedy_prob(algo.Q, i, states[j], out[i], eps[i])
+                run_f[_B_NEXT, i] = _eps_greedy_prob(Q, i, states[j], out[i], eps[i])
 
 
 # ---------------------------------------------------------------------- the engine's hooks
 @njit(cache=True)
 def _start(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
-    if algo.kind == CONTROL_ES:  # a uniformly random first action
-        A = algo.Q.shape[2]
+    kind, Q, act_cum, run_i, run_f = algo.kind, algo.Q, algo.act_cum, algo.run_i, algo.run_f
+    if kind == CONTROL_ES:  # a uniformly random first action
+        A = Q.shape[2]
         for j in range(idx.size):
             out[idx[j]] = kernels.integers(st, A)
     else:
-        _act(algo, idx, states, eps, st, out)
+        _act(kind, Q, act_cum, run_i, run_f, idx, states, eps, st, out)
 
 
 @njit(cache=True)
 def _step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
-    kind = algo.kind
+    kind, Q, table, act_cum = algo.kind, algo.Q, algo.table, algo.act_cum
+    ep_i, ep_f, length, run_i, run_f = algo.ep_i, algo.ep_f, algo.length, algo.run_i, algo.run_f
     n = 0
     for i in range(s.size):
         if not active[i]:
             continue
-        t = algo.length[i]
-        algo.ep_s[i, t] = s[i]
-        algo.ep_a[i, t] = a[i]
-        algo.ep_r[i, t] = r[i]
-        algo.ep_b[i, t] = algo.b_next[i]
-        algo.length[i] = t + 1
-        algo.last_s2[i] = s2[i]
-        algo.last_trunc[i] = trunc[i]
-        algo.last_alpha[i] = alpha[i]
-        algo.last_eps[i] = eps[i]
+        t = length[i]
+        ep_i[0, i, t] = s[i]
+        ep_i[1, i, t] = a[i]
+        ep_f[0, i, t] = r[i]
+        ep_f[1, i, t] = run_f[_B_NEXT, i]
+        length[i] = t + 1
+        run_i[_LAST_S2, i] = s2[i]
+        run_i[_LAST_TRUNC, i] = trunc[i]
+        run_f[_LAST_ALPHA, i] = alpha[i]
+        run_f[_LAST_EPS, i] = eps[i]
         if term[i]:  # a terminal state is worth 0 (matters when the model is unknown)
             if kind == PREDICTION:
-                algo.table[i, s2[i]] = 0.0
+                table[i, s2[i]] = 0.0
             elif kind != OFF_POLICY_PREDICTION:
-                for b in range(algo.Q.shape[2]):
-                    algo.Q[i, s2[i], b] = 0.0
-        algo.idx[n] = i
-        algo.at[n] = s2[i]
+                for b in range(Q.shape[2]):
+                    Q[i, s2[i], b] = 0.0
+        run_i[_IDX, n] = i
+        run_i[_AT, n] = s2[i]
         n += 1
-    _act(algo, algo.idx[:n], algo.at[:n], eps, st, a2)
+    _act(kind, Q, act_cum, run_i, run_f, run_i[_IDX, :n], run_i[_AT, :n], eps, st, a2)
 
 
 @njit(cache=True)
 def _end(algo, idx, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
+    kind, Q, C, table, counts = algo.kind, algo.Q, algo.C, algo.table, algo.counts
+    is_sums, ratio, occ = algo.is_sums, algo.ratio, algo.occ
+    ep_i, ep_f, length, run_i, run_f = algo.ep_i, algo.ep_f, algo.length, algo.run_i, algo.run_f
+    averages, first_visit, weighted, v_init = (
+        algo.averages,
+        algo.first_visit,
+        algo.weighted,
+        algo.v_init,
+    )
+    mult = 0 if kind == PREDICTION else Q.shape[2]
     for j in range(idx.size):
         i = idx[j]
-        if algo.kind == OFF_POLICY_CONTROL:
-            _off_policy_control_episode(algo, i, gamma)
-        elif algo.kind == OFF_POLICY_PREDICTION:
-            _off_policy_prediction_episode(algo, i, gamma)
+        T = length[i]
+        # The tail: 0 after a termination, the estimate of S_T after a truncation.
+        G = 0.0
+        if run_i[_LAST_TRUNC, i]:
+            x = run_i[_LAST_S2, i]
+            if kind == PREDICTION:
+                G = table[i, x]
+            elif kind == CONTROL_ES or kind == OFF_POLICY_CONTROL:
+                G = _row_max(Q, i, x)
+            elif kind == CONTROL_SOFT:
+                G = _eps_greedy_value(Q, i, x, run_f[_LAST_EPS, i])
+            else:
+                G = _is_value(is_sums, weighted, v_init, i, x)
+        if kind == OFF_POLICY_CONTROL:
+            _off_policy_control_episode(ep_i, ep_f, T, i, G, gamma, Q, C)
+        elif kind == OFF_POLICY_PREDICTION:
+            _off_policy_prediction_episode(ep_i, ep_f, T, i, G, gamma, ratio, is_sums, first_visit, occ)  # fmt: skip
         else:
-            _on_policy_episode(algo, i, gamma)
-        algo.length[i] = 0
+            alpha_i = run_f[_LAST_ALPHA, i]
+            _on_policy_episode(ep_i, ep_f, T, i, G, gamma, alpha_i, mult, table, counts, averages, first_visit, occ)  # fmt: skip
+        length[i] = 0
 
 
 @njit(cache=True)
 def _start_states(algo, idx, st, out):  # type: ignore[no-untyped-def]
-    if algo.kind == CONTROL_ES:
-        k = algo.es_states.size
+    kind, es_states, start_state = algo.kind, algo.es_states, algo.start_state
+    if kind == CONTROL_ES:
+        k = es_states.size
         for j in range(idx.size):
-            out[j] = algo.es_states[int(kernels.integers(st, k))]
+            out[j] = es_states[int(kernels.integers(st, k))]
         return True
-    if algo.start_state >= 0:
+    if start_state >= 0:
         for j in range(idx.size):
-            out[j] = algo.start_state
+            out[j] = start_state
         return True
     return False
 
 
 @njit(cache=True)
 def _room(algo):  # type: ignore[no-untyped-def]
-    cap = algo.ep_s.shape[1]
-    for i in range(algo.length.size):
-        if algo.length[i] >= cap:
+    length, cap = algo.length, algo.ep_i.shape[2]
+    for i in range(length.size):
+        if length[i] >= cap:
             return False
     return True
 
@@ -759,24 +769,21 @@ class MonteCarlo(KernelAlgorithm):
         table = self.V if kind == PREDICTION else self.Q
         self.N = np.zeros_like(table) if self.averages else None
         self.C = np.zeros_like(self.Q) if kind == OFF_POLICY_CONTROL else None
-        self.b_next = np.ones(R)  # b(A|S) of each run's pending action (off-policy control)
         self.es_states = self._es_states(agent) if kind == CONTROL_ES else None
         self.start_state = self._start_state(agent) if kind == OFF_POLICY_PREDICTION else None
         self.probs = self.behaviour_probs = self.ratio = None
         if kind == PREDICTION:
             self.probs = policy_table(cfg.policy, S, A)
+        self._is_sums = np.zeros((3, R, S) if kind == OFF_POLICY_PREDICTION else (3, 1, 1))
         if kind == OFF_POLICY_PREDICTION:
             self._importance_tables(S, A)
-            self.G_rho, self.C, self.N = np.zeros((R, S)), np.zeros((R, S)), np.zeros((R, S))
+            self.G_rho, self.C, self.N = self._is_sums  # views: sum rho G, sum rho, visits
         self.buf = EpisodeBuffer(R)
-        self._scratch = tuple(np.zeros(R, dtype=np.int64) for _ in range(3))
+        self._run_i = np.zeros((5, R), dtype=np.int64)
+        self._run_f = np.zeros((3, R))
+        self._run_f[_B_NEXT] = 1.0
+        self.b_next = self._run_f[_B_NEXT]  # b(A|S) of each run's pending action
         self._occ = np.zeros(S * A if control else S, dtype=np.int64)
-        self._last = (
-            np.zeros(R, dtype=np.int64),
-            np.zeros(R, dtype=bool),
-            np.zeros(R),
-            np.zeros(R),
-        )
 
     def _importance_tables(self, S: int, A: int) -> None:
         self.probs = policy_table(self.config.policy, S, A)  # the target (what DP evaluates)
@@ -848,7 +855,6 @@ class MonteCarlo(KernelAlgorithm):
     def make_state(self) -> MCKernelState:
         kind, R = self.kind, self.runs.size
         d2, d3 = np.zeros((1, 1)), np.zeros((1, 1, 1))
-        Q = d3 if self.Q is None else self.Q
         if kind == PREDICTION:
             table = self.V
         elif kind in (CONTROL_ES, CONTROL_SOFT):
@@ -856,8 +862,6 @@ class MonteCarlo(KernelAlgorithm):
         else:
             table = d2
         acting = self.behaviour_probs if kind == OFF_POLICY_PREDICTION else self.probs
-        is_pred = kind == OFF_POLICY_PREDICTION
-        buf = self.buf
         cfg = self.config
         return MCKernelState(
             kind,
@@ -866,24 +870,19 @@ class MonteCarlo(KernelAlgorithm):
             getattr(cfg, "weighting", "") == "weighted",
             -1 if self.start_state is None else int(self.start_state),
             float(getattr(cfg, "v_init", 0.0)),
-            Q,
+            d3 if self.Q is None else self.Q,
             table,
             self.N.reshape(R, -1) if self.averages else d2,  # flat like table
             self.C if kind == OFF_POLICY_CONTROL else d3,
-            self.G_rho if is_pred else d2,
-            self.C if is_pred else d2,
-            self.N if is_pred else d2,
+            self._is_sums,
             d2 if acting is None else policy_cdf(acting),
-            self.ratio if is_pred else d2,
+            d2 if self.ratio is None else self.ratio,
             np.zeros(1, dtype=np.int64) if self.es_states is None else self.es_states,
-            buf.s,
-            buf.a,
-            buf.r,
-            buf.b,
-            buf.length,
-            *self._last,
-            self.b_next,
-            *self._scratch,
+            self.buf.ints,
+            self.buf.floats,
+            self.buf.length,
+            self._run_i,
+            self._run_f,
             self._occ,
         )
 
