@@ -309,19 +309,3 @@ def test_prediction_follows_a_stochastic_policy_table():
     assert err.max() < 0.05, (agent.algo.values().mean(axis=0), V_true)
     lengths = agent.log.array()[:, 4]  # the policy is stochastic: so are the episodes
     assert lengths.min() == 3 and lengths.max() > 5
-
-
-@pytest.mark.parametrize("trace", ["accumulating", "replacing", "true-online"])
-def test_td_lambda_keeps_the_states_with_a_trace_in_a_list(trace):
-    # The kernel decays and applies the traces over a per-run list of the states
-    # visited this episode; mid-episode that list is exactly the support of z.
-    env = gym.make("tdlab/RandomWalk-v0", n=19)
-    agent = tdlab.make_agent("td-lambda", env, runs=4, seed=0, lam=0.9, trace=trace, alpha=0.1)
-    algo = agent.algo
-    for steps in (37, 111, 260):
-        agent.learn(total_steps=steps)
-        assert np.array_equal(algo.traced, algo.z != 0.0)
-        for i in range(4):
-            listed = algo.trace_states[i, : algo.n_traced[i]]
-            assert sorted(listed.tolist()) == np.flatnonzero(algo.z[i]).tolist()
-    assert (algo.n_traced > 0).any() and (algo.n_traced < 19).all()

@@ -34,12 +34,8 @@ Implementation details that matter:
   buffer indexed by the episode's step modulo ``n + 1``; when an episode ends
   the pending updates are made in increasing ``tau``, each reading the table
   the previous one left, as in the book's loop;
-* the traces are reset when an episode ends (terminated or truncated); each
-  run keeps a list of the states it visited in the episode, the only ones
-  whose trace is nonzero, so a step of TD(lambda) costs ``O(states visited in
-  the episode)`` per run rather than ``O(S)``. The list is not checkpointed:
-  it is rebuilt from the support of ``z`` (a state whose trace underflowed to
-  0 drops out, which changes no number).
+* the traces are reset when an episode ends (terminated or truncated); a
+  step of TD(lambda) costs ``O(S)`` per run (the decay of ``z`` and ``V += c z``).
 
 ``greedy_q()`` of a prediction agent is the one-step lookahead
 ``r(s, a) + gamma sum_s' P(s'|s, a) V(s')`` when the env publishes its model
@@ -268,9 +264,6 @@ class PredictionKernelState(NamedTuple):
     buf_t: np.ndarray  # (R,) steps of each run's current episode
     z: np.ndarray  # (R, S) eligibility traces (td-lambda; (R, 0) otherwise)
     v_old: np.ndarray  # (R,) true online's V(S') of the last step
-    traced: np.ndarray  # (R, S) bool: the state is on the run's list of traced states
-    trace_states: np.ndarray  # (R, S) int64: the states visited this episode (z != 0 only there)
-    n_traced: np.ndarray  # (R,) int64: length of that list
 
 
 @njit(cache=True)
@@ -295,6 +288,7 @@ def _nstep_update(algo, i, tau, count, boot, x2, alpha, gamma):  # type: ignore[
 @njit(cache=True)
 def _step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
     V = algo.V
+    S = V.shape[1]
     for i in range(s.size):
         if not active[i]:
             continue
@@ -320,36 +314,27 @@ def _step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  #
                         _nstep_update(algo, i, T - count, count, trunc[i], s2[i], alpha[i], gamma)
         else:
             z, gl = algo.z, gamma * algo.lam
-            # Traces are nonzero only at states visited this episode: the decay and
-            # V += c z run over that list (the other terms are exact zeros).
-            if not algo.traced[i, x]:
-                algo.traced[i, x] = True
-                algo.trace_states[i, algo.n_traced[i]] = x
-                algo.n_traced[i] += 1
-            m = algo.n_traced[i]
             v = V[i, x]
             delta = r[i] + gamma * v2 - v
             if algo.trace == TRUE_ONLINE:
                 zs = z[i, x]  # z(S) before the decay
-                for k in range(m):
-                    z[i, algo.trace_states[i, k]] *= gl
+                for y in range(S):
+                    z[i, y] *= gl
                 z[i, x] += 1.0 - alpha[i] * gl * zs
                 c = alpha[i] * (delta + v - algo.v_old[i])
-                for k in range(m):
-                    y = algo.trace_states[i, k]
+                for y in range(S):
                     V[i, y] += c * z[i, y]
                 V[i, x] -= alpha[i] * (v - algo.v_old[i])
                 algo.v_old[i] = v2
             else:
-                for k in range(m):
-                    z[i, algo.trace_states[i, k]] *= gl
+                for y in range(S):
+                    z[i, y] *= gl
                 if algo.trace == ACCUMULATING:
                     z[i, x] += 1.0
                 else:
                     z[i, x] = 1.0
                 c = alpha[i] * delta
-                for k in range(m):
-                    y = algo.trace_states[i, k]
+                for y in range(S):
                     V[i, y] += c * z[i, y]
         if term[i]:  # a terminal state is worth 0 (matters when the model is unknown)
             V[i, s2[i]] = 0.0
@@ -364,11 +349,8 @@ def _end(algo, idx, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
         if algo.kind == NSTEP_TD:
             algo.buf_t[i] = 0
         elif algo.kind == TD_LAMBDA:
-            for k in range(algo.n_traced[i]):
-                y = algo.trace_states[i, k]
+            for y in range(algo.z.shape[1]):
                 algo.z[i, y] = 0.0
-                algo.traced[i, y] = False
-            algo.n_traced[i] = 0
             algo.v_old[i] = 0.0
 
 
@@ -393,8 +375,6 @@ class TDPrediction(KernelAlgorithm):
         V: the learned values, ``(R, S)`` (also :meth:`values`).
         policy: the evaluated :class:`FixedPolicy` (``policy.probs``, ``(S, A)``).
         z, v_old: td-lambda's traces ``(R, S)`` and true online's last ``V(S')``.
-        traced, trace_states, n_traced: per run, the states with a trace this
-            episode (a mask, and the first ``n_traced[r]`` of ``trace_states[r]``).
     """
 
     KINDS = ("td0", "n-step-td", "td-lambda")
@@ -422,12 +402,8 @@ class TDPrediction(KernelAlgorithm):
         self.buf_A = np.zeros((R, size), dtype=np.int64)
         self.buf_R = np.zeros((R, size))
         self.buf_t = np.zeros(R, dtype=np.int64)
-        S_z = S if self.name == "td-lambda" else 0
-        self.z = np.zeros((R, S_z))
+        self.z = np.zeros((R, S if self.name == "td-lambda" else 0))
         self.v_old = np.zeros(R)
-        self.traced = np.zeros((R, S_z), dtype=bool)
-        self.trace_states = np.zeros((R, S_z), dtype=np.int64)
-        self.n_traced = np.zeros(R, dtype=np.int64)
 
     def make_state(self) -> PredictionKernelState:
         return PredictionKernelState(
@@ -443,9 +419,6 @@ class TDPrediction(KernelAlgorithm):
             self.buf_t,
             self.z,
             self.v_old,
-            self.traced,
-            self.trace_states,
-            self.n_traced,
         )
 
     # -- tables ------------------------------------------------------------------
@@ -475,11 +448,6 @@ class TDPrediction(KernelAlgorithm):
         # In place: the kernel state holds these very arrays.
         for key, arr in self.tables().items():
             arr[...] = d[key]
-        if self.name == "td-lambda":  # the list of traced states is the support of z
-            self.traced[...] = self.z != 0.0
-            self.n_traced[...] = self.traced.sum(axis=1)
-            for i, row in enumerate(self.traced):
-                self.trace_states[i, : self.n_traced[i]] = np.flatnonzero(row)
 
 
 def config_class(name: str) -> type:
