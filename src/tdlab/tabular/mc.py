@@ -131,12 +131,18 @@ class EpisodeBuffer:
         self._set(ints, floats)
 
     def tables(self) -> dict[str, np.ndarray]:
-        L = max(1, int(self.length.max(initial=0)))  # only the filled part needs saving
+        """The filled part of the buffers; entries past a run's length read 0 (``b``: 1).
+
+        Stale entries are never read, and blanking them makes the tables of two
+        agents that took the same steps equal however their buffers were filled.
+        """
+        L = max(1, int(self.length.max(initial=0)))
+        valid = np.arange(L)[None, :] < self.length[:, None]
         return {
-            "ep_s": self.s[:, :L],
-            "ep_a": self.a[:, :L],
-            "ep_r": self.r[:, :L],
-            "ep_b": self.b[:, :L],
+            "ep_s": np.where(valid, self.s[:, :L], 0),
+            "ep_a": np.where(valid, self.a[:, :L], 0),
+            "ep_r": np.where(valid, self.r[:, :L], 0.0),
+            "ep_b": np.where(valid, self.b[:, :L], 1.0),
             "ep_length": self.length,
         }
 
