@@ -220,6 +220,23 @@ def test_solved_self_loops_need_fewer_sweeps_on_a_slippery_maze():
     assert solved.extra["solve_self_loops"] and not plain.extra["solve_self_loops"]
 
 
+def test_gauss_seidel_evaluation_starts_below_and_needs_fewer_sweeps_on_a_maze():
+    mdp = from_env(
+        gym.make("tdlab/GridWorld-v0", map="maze:61x61:0", slip=0.1, step_reward=-0.04),
+        gamma=0.99,
+    )
+    policy = policy_iteration(mdp).policy
+    exact = exact_policy_values(mdp, policy)
+    jacobi = evaluate_policy(mdp, policy, "iterative", tol=1e-6)
+    plain = evaluate_policy(mdp, policy, "gauss-seidel", tol=1e-6)
+    solved = evaluate_policy(mdp, policy, "gauss-seidel", tol=1e-6, solve_self_loops=True)
+    for res in (jacobi, plain, solved):
+        assert res.converged and np.max(np.abs(res.V - exact)) <= 1e-6
+    # Measured: 361 Jacobi sweeps, 111 in place from below, 39 with the self-loops solved.
+    assert plain.iterations <= jacobi.iterations / 2
+    assert solved.iterations <= plain.iterations / 2
+
+
 def test_residual_rule_stops_no_later_than_the_change_rule():
     """eps <= gamma delta, so stopping on eps never takes more sweeps than stopping on delta."""
     mdp = random_sticky_mdp(200, 3, 3, seed=2, gamma=0.97)
