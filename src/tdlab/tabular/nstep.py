@@ -162,7 +162,7 @@ def _update(algo, i, tau, count, boot, x, b, alpha, gamma):  # type: ignore[no-u
     algo.Q[i, s, a] += alpha * (G - algo.Q[i, s, a])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
     Q, n = algo.Q, algo.n
     kernels.select_epsilon_greedy(Q, Q, False, algo.runs, s2, eps, st, algo.greedy, a2)  # A_{t+1}

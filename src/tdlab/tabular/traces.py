@@ -123,27 +123,22 @@ def _start(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
     kernels.select_epsilon_greedy(algo.Q, algo.Q, False, idx, states, eps, st, algo.greedy, out)
 
 
-@njit(cache=True)
-def _cut(algo, i):  # type: ignore[no-untyped-def]
+@njit(cache=True, inline="always")
+def _cut(zf, listed, pairs, count, i):  # type: ignore[no-untyped-def]
     # z of run i to exactly 0 (the listed entries are the only nonzero ones), list emptied.
-    for k in range(algo.count[i]):
-        p = algo.pairs[i, k]
-        algo.zf[i, p] = 0.0
-        algo.listed[i, p] = False
-    algo.count[i] = 0
+    for k in range(count[i]):
+        p = pairs[i, k]
+        zf[i, p] = 0.0
+        listed[i, p] = False
+    count[i] = 0
 
 
-@njit(cache=True)
-def _visit(algo, i, p):  # type: ignore[no-untyped-def]
-    if not algo.listed[i, p]:
-        algo.listed[i, p] = True
-        algo.pairs[i, algo.count[i]] = p
-        algo.count[i] += 1
-
-
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
-    Q, Qf, zf, pairs = algo.Q, algo.Qf, algo.zf, algo.pairs
+    Q, Qf, zf, listed, pairs, count, q_old = (
+        algo.Q, algo.Qf, algo.zf, algo.listed, algo.pairs, algo.count, algo.q_old
+    )
+    sarsa, trace = algo.sarsa, algo.trace
     A = Q.shape[2]
     # A' first, for every run (the draws of one-step SARSA), from the table before the update.
     kernels.select_epsilon_greedy(Q, Q, False, algo.runs, s2, eps, st, algo.greedy, a2)
@@ -152,7 +147,7 @@ def _step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  #
         if not active[i]:  # waits at the start of its next episode: z is 0, nothing to learn
             continue
         x, b = s2[i], a2[i]
-        if algo.sarsa:
+        if sarsa:
             boot = Q[i, x, b]
             keep = decay != 0.0
         else:
@@ -164,25 +159,28 @@ def _step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  #
         p = s[i] * A + a[i]
         q = Qf[i, p]
         delta = r[i] + gamma * live * boot - q
-        _visit(algo, i, p)
-        n = algo.count[i]
-        if algo.trace == DUTCH:
+        if not listed[i, p]:  # first visit in this episode: onto the list
+            listed[i, p] = True
+            pairs[i, count[i]] = p
+            count[i] += 1
+        n = count[i]
+        if trace == DUTCH:
             # z <- gamma lambda z + (1 - alpha gamma lambda z(S,A)) e_SA, then
             # Q += alpha (delta + Q - Q_old) z - alpha (Q - Q_old) e_SA.
             z_sa = zf[i, p]
             for k in range(n):
                 zf[i, pairs[i, k]] *= decay
             zf[i, p] += 1.0 - alpha[i] * decay * z_sa
-            c1 = alpha[i] * (delta + q - algo.q_old[i])
+            c1 = alpha[i] * (delta + q - q_old[i])
             for k in range(n):
                 j = pairs[i, k]
                 Qf[i, j] += c1 * zf[i, j]
-            Qf[i, p] -= alpha[i] * (q - algo.q_old[i])
-            algo.q_old[i] = live * boot
+            Qf[i, p] -= alpha[i] * (q - q_old[i])
+            q_old[i] = live * boot
             if decay == 0.0:  # every trace is exactly 0 again
-                _cut(algo, i)
+                _cut(zf, listed, pairs, count, i)
         else:
-            if algo.trace == ACCUMULATING:
+            if trace == ACCUMULATING:
                 zf[i, p] += 1.0
             else:
                 zf[i, p] = 1.0
@@ -196,7 +194,7 @@ def _step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  #
                 for k in range(n):
                     j = pairs[i, k]
                     Qf[i, j] += c0 * zf[i, j]
-                _cut(algo, i)
+                _cut(zf, listed, pairs, count, i)
         if term[i]:  # a terminal state is worth 0 (matters when the model is unknown)
             for b2 in range(A):
                 Q[i, x, b2] = 0.0
@@ -204,8 +202,9 @@ def _step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  #
 
 @njit(cache=True)
 def _end(algo, idx, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
+    zf, listed, pairs, count = algo.zf, algo.listed, algo.pairs, algo.count
     for j in range(idx.size):
-        _cut(algo, idx[j])
+        _cut(zf, listed, pairs, count, idx[j])
         algo.q_old[idx[j]] = 0.0
 
 
