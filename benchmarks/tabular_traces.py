@@ -11,7 +11,10 @@ alpha 0.5, epsilon 0.1, measured in one process:
   .learn(total_steps=...)``, the compiled engine on the env's model
   (:mod:`tdlab.tabular.traces`).
 
-Run: ``python benchmarks/tabular_traces.py [--steps N] [--tdlab-steps N] [--json]``.
+Each contender runs once per round, alternating, and its best round counts
+(a shared machine's busy spells slow both down).
+
+Run: ``python benchmarks/tabular_traces.py [--steps N] [--tdlab-steps N] [--repeat K] [--json]``.
 """
 
 from __future__ import annotations
@@ -80,10 +83,15 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=50_000, help="steps of the plain loop")
     ap.add_argument("--tdlab-steps", type=int, default=1_000_000, help="steps of tdlab's run")
+    ap.add_argument(
+        "--repeat", type=int, default=3, help="rounds (each contender once per round); best kept"
+    )
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
-    loop = plain_sarsa_lambda(args.steps)
-    single = tdlab_sarsa_lambda(args.tdlab_steps)
+    loop = single = 0.0
+    for _ in range(max(1, args.repeat)):  # alternating, so a busy spell hits both
+        loop = max(loop, plain_sarsa_lambda(args.steps))
+        single = max(single, tdlab_sarsa_lambda(args.tdlab_steps))
     out = {
         "plain_loop_steps_per_s": loop,
         "tdlab_single_steps_per_s": single,
@@ -92,7 +100,10 @@ def main(argv: list[str] | None = None) -> int:
     if args.json:
         print(json.dumps(out))
     else:
-        print("SARSA(lambda), replacing traces, windy gridworld, steps per second (same process)")
+        print(
+            "SARSA(lambda), replacing traces, windy gridworld, steps per second "
+            f"(same process, best of {max(1, args.repeat)})"
+        )
         print(f"  plain Python loop (gymnasium env)   {loop:12,.0f}")
         print(f"  tdlab, 1 run                        {single:12,.0f}   {single / loop:6.1f}x")
     return 0
