@@ -51,3 +51,26 @@ def test_the_gymnasium_loop_pauses_after_the_episode_that_passes_until_step():
     a.learn(episodes=50, until_step=40)
     assert a.steps >= 40 and a.ep_length[0] == 0  # at an episode's end
     assert a.steps - 40 < int(a.log.array()[-1, 4])  # the episode that crossed 40 steps
+
+
+def test_exponential_schedules_agree_bit_for_bit_between_the_loops():
+    # NumPy's vectorized power and libm's differ by an ulp at some counts (0.99**3);
+    # both loops take their schedule values from the kernels' formula.
+    from tdlab.envs.base import FiniteEnv
+    from tdlab.mdp import FiniteMDP
+
+    rng = np.random.default_rng(0)
+    P = rng.random((2, 6, 6)) + 0.1
+    P[:, 0, :] = 0.0
+    P[:, 0, 0] = 1.0  # state 0 is terminal
+    P /= P.sum(axis=2, keepdims=True)
+    start = np.r_[0.0, np.full(5, 0.2)]
+    env = FiniteEnv(FiniteMDP(P, rng.normal(size=(2, 6, 6)), 0.9, terminal=[0], start=start))
+    kw = dict(alpha="exp:0.5:0.99:0.05", epsilon="exp:0.5:0.98:0.05", schedule_unit="step")
+    a = tdlab.make_agent("q-learning", env, runs=3, seed=2, **kw)
+    b = tdlab.make_agent("q-learning", env, runs=3, seed=2, **kw)
+    a.learn(total_steps=400)
+    b._learn_python(400, None, None)
+    b._sync_rng()
+    assert np.array_equal(a.algo.Q, b.algo.Q)
+    assert a.rng.bit_generator.state == b.rng.bit_generator.state

@@ -43,8 +43,16 @@ class KernelAlgorithm:
             or epsilon is a constant 0 the algorithm does not use).
     """
 
-    #: TabularAgent runs this algorithm's step loop in the compiled engine.
-    compiled = True
+    @property
+    def compiled(self) -> bool:
+        """Whether TabularAgent runs the compiled loops (else its generic Python loop).
+
+        True unless ``step`` was replaced on the instance: a wrapper (the tests
+        that record every step to replay the book's pseudocode) must be called
+        at every step, which only the generic loop does. The kernels and their
+        draws are the same either way.
+        """
+        return "step" not in self.__dict__
 
     def __init__(self, name: str, config: Any) -> None:
         self.name = name
@@ -116,8 +124,13 @@ class KernelAlgorithm:
             if arr is None:
                 arr = self._constants[id(sched)] = np.full(self.runs.size, sched.value)
             return arr
+        # The kernels' own formula (kernels.schedule_values), not explore's numpy one: NumPy's
+        # vectorized power can differ from libm's by an ulp, and both loops must agree.
         unit = "episode" if self.per_episode else "step"
-        return np.ascontiguousarray(sched(self.agent.counter(unit)), dtype=float)
+        off = 0 if sched is self.alpha else 4
+        out = np.empty(self.runs.size)
+        kernels.schedule_values(self.sched, off, self.agent.counter(unit), out)
+        return out
 
     # -- the hooks TabularAgent calls on Gymnasium envs ----------------------------
     def start_states(self, idx: np.ndarray) -> np.ndarray | None:

@@ -136,7 +136,7 @@ def integers(st: np.ndarray, n: int) -> int:
     """A uniform integer in [0, n), as NumPy's ``Generator.integers(0, n)`` for n <= 2**32."""
     rng = np.uint64(n - 1)
     if rng == _ZERO:
-        return 0
+        return np.int64(0)
     excl = rng + _ONE
     m = _next_uint32(st) * excl
     leftover = m & _M32
@@ -145,7 +145,7 @@ def integers(st: np.ndarray, n: int) -> int:
         while leftover < threshold:
             m = _next_uint32(st) * excl
             leftover = m & _M32
-    return int(m >> _U32)
+    return np.int64(m >> _U32)
 
 
 @njit(cache=True)
@@ -181,6 +181,13 @@ def schedule_value(p: np.ndarray, off: int, t: float) -> float:
         frac = min(max(t / p[off + 3], 0.0), 1.0)
         return (1.0 - frac) * p[off + 1] + frac * p[off + 2]
     return max(p[off + 3], p[off + 1] * p[off + 2] ** t)
+
+
+@njit(cache=True)
+def schedule_values(p: np.ndarray, off: int, counts: np.ndarray, out: np.ndarray) -> None:
+    """:func:`schedule_value` at every count of ``counts`` into ``out`` (for Python callers)."""
+    for i in range(counts.size):
+        out[i] = schedule_value(p, off, counts[i])
 
 
 # ---------------------------------------------------------------------- action selection
