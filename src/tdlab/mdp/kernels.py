@@ -8,23 +8,36 @@ same sweep. That loop is sequential over states, which numpy cannot express
 without a Python loop; here it is a numba ``@njit(cache=True)`` kernel over
 plain arrays.
 
-The kernels read the model in *state-major sweep order*, built once per solve
-by :func:`sweep_layout`: position ``i`` is the ``i``-th state to update, its
-``A`` rows of P are rows ``i*A .. i*A + A - 1`` of one CSR matrix whose column
-indices are positions too, and ``V`` is indexed by position. The positions past
-``num_live`` hold the terminal states, which are read (value 0) but never
-written. Why a copy rather than reading :attr:`FiniteMDP.P_stacked` in place:
-that matrix is action-major (row ``a*S + s``), so a sweep in distance order
-jumps between ``A`` distant rows and a random ``V`` entry per state; on the
-100k-state maze that was memory-latency bound at 20 ms a sweep against 6 ms
-for the state-major copy (12 MiB, built in 0.04 s).
+The solvers (:class:`tdlab.mdp.solvers._GaussSeidelSweeps`) read the model in
+*state-major sweep order*, built once per solve by :func:`backup_layout`:
+position ``i`` is the ``i``-th state to update, its ``A`` backups are rows
+``i*A .. i*A + A - 1`` whose column indices are positions too, and ``V`` is
+indexed by position; the positions past ``num_live`` hold the terminal states
+(value 0, never written, and dropped from the rows). gamma is folded into the
+weights, and with ``solve_self_loops`` each row's self-transition is solved
+exactly (Puterman 1994, Section 6.3.3): ``q = (r + gamma sum_{s2 != s} P V(s2))
+/ (1 - gamma P(s|s,a))``, the same fixed point V* and still a gamma-contraction,
+which on the slippery maze (most moves bump into walls) cuts 295 sweeps to 81.
+Rows with at most :data:`PADDED_WIDTH` successors are padded to that width
+(:func:`padded_sweep`, 1 to 2 ms a sweep on the 100k-state maze), others stay
+CSR (:func:`csr_sweep`). Why a copy rather than reading
+:attr:`FiniteMDP.P_stacked` in place: that matrix is action-major (row ``a*S +
+s``), so a sweep in distance order jumps between ``A`` distant rows and a
+random ``V`` entry per state (20 ms a sweep on the maze).
 
-A kernel does one sweep and returns its sup-norm change; the caller keeps the
-outer loop (stopping rule, iteration cap, trace, callback). Kernels do no I/O
-and hold no state. :func:`sweep_layout` always hands them float64 data and
-int64 indices, whatever dtypes the model's arrays have, so numba compiles one
-signature per kernel and a model with unusual dtypes can never reach numba's
-type inference.
+A sweep returns its sup-norm change and, when asked (``bounded``), a bound on
+the Bellman residual of the values it leaves (:func:`residual_bound`), which
+the solvers' stopping rule uses. The caller keeps the outer loop (stopping
+rule, iteration cap, trace, callback). Kernels do no I/O and hold no state.
+:func:`csr_arrays` and :func:`backup_layout` always hand them float64 data
+and int64 indices (int32 positions in the layout), whatever dtypes the model's
+arrays have, so numba compiles one signature per kernel and a model with
+unusual dtypes can never reach numba's type inference.
+
+:func:`sweep_layout`, :func:`gauss_seidel_vi_sweep` and
+:func:`gauss_seidel_eval_sweep` are the first, plain form of these sweeps (CSR
+over all rows, gamma applied in the kernel, no bound); the solvers no longer
+call them, and they are kept as that reference.
 """
 
 from __future__ import annotations
