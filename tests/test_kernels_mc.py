@@ -288,3 +288,13 @@ def test_bad_start_states_give_one_sentence():
         )
     msg = str(info.value)
     assert "start_states holds 'x'" in msg and "\n" not in msg and msg.endswith(".")
+
+
+def test_only_prediction_learners_have_values():
+    # The harness and the plots tell prediction from control by hasattr(algo, "values").
+    for key in VARIANTS:
+        env = short_walk() if prediction(key) else short_grid()
+        agent = make(key, env, runs=2)
+        assert hasattr(agent.algo, "values") == prediction(key), key
+        if prediction(key):
+            assert agent.algo.values().shape == (2, agent.num_states)

@@ -770,14 +770,17 @@ class MonteCarlo(KernelAlgorithm):
         R, S, A = agent.runs, agent.num_states, agent.num_actions
         cfg, kind = self.config, self.kind
         control = kind in (CONTROL_ES, CONTROL_SOFT, OFF_POLICY_CONTROL)
-        self.Q = self.new_q(cfg.q_init) if control else None
-        self.V = self.new_v(cfg.v_init) if kind == PREDICTION else None
+        # Tables a kind does not use are None (Any: each kind reads only its own).
+        self.Q: Any = self.new_q(cfg.q_init) if control else None
+        self.V: Any = self.new_v(cfg.v_init) if kind == PREDICTION else None
         table = self.V if kind == PREDICTION else self.Q
-        self.N = np.zeros_like(table) if self.averages else None
-        self.C = np.zeros_like(self.Q) if kind == OFF_POLICY_CONTROL else None
+        self.N: Any = np.zeros_like(table) if self.averages else None
+        self.C: Any = np.zeros_like(self.Q) if kind == OFF_POLICY_CONTROL else None
         self.es_states = self._es_states(agent) if kind == CONTROL_ES else None
         self.start_state = self._start_state(agent) if kind == OFF_POLICY_PREDICTION else None
-        self.probs = self.behaviour_probs = self.ratio = None
+        self.probs: Any = None
+        self.behaviour_probs: Any = None
+        self.ratio: Any = None
         if kind == PREDICTION:
             self.probs = policy_table(cfg.policy, S, A)
         self._is_sums = np.zeros((3, R, S) if kind == OFF_POLICY_PREDICTION else (3, 1, 1))
@@ -897,12 +900,21 @@ class MonteCarlo(KernelAlgorithm):
         self.kstate = self.make_state()
 
     # -- values and tables -----------------------------------------------------------
-    def values(self) -> np.ndarray:
-        """The state values, shape ``(R, S)`` (prediction only; ``v_init`` where nothing was seen)."""
+    @property
+    def values(self) -> Any:
+        """``values()``: the state values ``(R, S)`` of the prediction learners.
+
+        Control learners have none (``hasattr(algo, "values")`` is False: the
+        harness and plots tell prediction from control by it).
+        """
+        if self.kind not in (PREDICTION, OFF_POLICY_PREDICTION):
+            raise AttributeError(f"{self.name} learns action values (Q), not values()")
+        return self._values
+
+    def _values(self) -> np.ndarray:
+        # Off-policy prediction: the ratio of the sums, v_init where nothing was seen.
         if self.kind == PREDICTION:
             return self.V
-        if self.kind != OFF_POLICY_PREDICTION:
-            raise AttributeError(f"{self.name} learns action values: read .Q")
         den = self.N if self.config.weighting == "ordinary" else self.C
         with np.errstate(divide="ignore", invalid="ignore"):
             return np.where(den > 0, self.G_rho / den, self.config.v_init)
