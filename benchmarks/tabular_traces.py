@@ -41,7 +41,7 @@ def plain_sarsa_lambda(steps: int, seed: int = 0) -> float:
     env = windy()
     gamma = 1.0
     rng = np.random.default_rng(seed)
-    nS, nA = env.observation_space.n, env.action_space.n
+    nS, nA = int(env.observation_space.n), int(env.action_space.n)  # type: ignore[attr-defined]
     Q = np.zeros((nS, nA))
     z = np.zeros_like(Q)
 
@@ -56,7 +56,7 @@ def plain_sarsa_lambda(steps: int, seed: int = 0) -> float:
     for _ in range(steps):
         s2, r, terminated, truncated, _ = env.step(a)
         a2 = policy(s2)
-        delta = r + (0.0 if terminated else gamma * Q[s2, a2]) - Q[s, a]
+        delta = r + (0.0 if terminated else gamma * Q[s2, a2]) - Q[s, a]  # type: ignore[operator]
         z[s, a] = 1.0
         Q += ALPHA * delta * z
         z *= gamma * LAM

@@ -22,7 +22,11 @@ Implementation details that matter:
   tables bit for bit;
 * the step loop is compiled (:mod:`tdlab.tabular.kernels`, the engine of
   :mod:`tdlab.tabular.engine`): on an env that publishes its model one kernel
-  call advances all ``R`` runs by a chunk of steps.
+  call advances all ``R`` runs by a chunk of steps. The step hook is inlined into
+  the engine (numba ``inline="always"``): the calls of a hook that takes the
+  whole kernel state cost more, in reference counting, than its update.
+  A wrapped ``step`` (a recorder in the tests) sends the agent to its generic
+  Python loop, which calls it (see ``compiled``).
 
 The buffer's layout, for compiled kernels (any n-step method can share it):
 the four arrays of an :class:`NStepBuffer`, ``S`` and ``A`` (int64, ``(R, n + 1)``),

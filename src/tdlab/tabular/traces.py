@@ -30,7 +30,7 @@ Implementation details that matter:
 * The traces ``z`` have shape ``(R, S, A)`` and are reset at the end of every
   episode. A step costs ``O(pairs visited in the episode)``, not ``O(S A)``:
   each run keeps the list of the ``(S, A)`` pairs it visited since its
-  episode started (``pairs[i, :count[i]]``, flat indices ``s A + a``;
+  episode started (``pairs[i, :n_listed[i]]``, flat indices ``s A + a``;
   ``listed`` marks them), and the update and the decay run over that list
   only. Every other entry of ``z`` is exactly 0, where the full-table update
   ``Q += c z`` and ``z *= d`` change nothing, so the list gives the full-table
@@ -41,7 +41,11 @@ Implementation details that matter:
   env without a model ends up with ``Q(terminal) = 0`` too).
 * The step loop is compiled (:mod:`tdlab.tabular.kernels`, the engine of
   :mod:`tdlab.tabular.engine`): on an env that publishes its model one kernel
-  call advances all ``R`` runs by a chunk of steps.
+  call advances all ``R`` runs by a chunk of steps. The step hook is inlined into
+  the engine (numba ``inline="always"``): the calls of a hook that takes the
+  whole kernel state cost more, in reference counting, than its update.
+  A wrapped ``step`` (a recorder in the tests) sends the agent to its generic
+  Python loop, which calls it (see ``compiled``).
 """
 
 from __future__ import annotations
@@ -112,7 +116,7 @@ class TraceKernelState(NamedTuple):
     zf: np.ndarray  # (R, S*A) view of the traces z
     listed: np.ndarray  # (R, S*A) bool: the pair is in the run's list
     pairs: np.ndarray  # (R, S*A) int64: flat indices of the listed pairs, in order of first visit
-    count: np.ndarray  # (R,) int64: length of each run's list
+    n_listed: np.ndarray  # (R,) int64: length of each run's list
     q_old: np.ndarray  # (R,) true online's Q_old
     runs: np.ndarray  # arange(R)
     greedy: np.ndarray  # scratch (R,)
@@ -135,9 +139,8 @@ def _cut(zf, listed, pairs, count, i):  # type: ignore[no-untyped-def]
 
 @njit(cache=True, inline="always")
 def _step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
-    Q, Qf, zf, listed, pairs, count, q_old = (
-        algo.Q, algo.Qf, algo.zf, algo.listed, algo.pairs, algo.count, algo.q_old
-    )
+    Q, Qf, zf, q_old = algo.Q, algo.Qf, algo.zf, algo.q_old
+    listed, pairs, count = algo.listed, algo.pairs, algo.n_listed
     sarsa, trace = algo.sarsa, algo.trace
     A = Q.shape[2]
     # A' first, for every run (the draws of one-step SARSA), from the table before the update.
@@ -202,7 +205,7 @@ def _step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  #
 
 @njit(cache=True)
 def _end(algo, idx, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
-    zf, listed, pairs, count = algo.zf, algo.listed, algo.pairs, algo.count
+    zf, listed, pairs, count = algo.zf, algo.listed, algo.pairs, algo.n_listed
     for j in range(idx.size):
         _cut(zf, listed, pairs, count, idx[j])
         algo.q_old[idx[j]] = 0.0
