@@ -65,10 +65,8 @@ def short_grid(max_steps: int = 12):
     return gym.make("tdlab/GridWorld-v0", max_episode_steps=max_steps)
 
 
-# (Not an "exp:" alpha: the kernels' schedule_value and tdlab.explore's numpy
-# schedule differ in the last bit at some counts, which is the engine's business.)
 ENVS = [
-    ("FrozenLake-v1", {"epsilon": "linear:0.6:0.05:30", "alpha": "linear:0.5:0.05:40"}),
+    ("FrozenLake-v1", {"epsilon": "linear:0.6:0.05:30", "alpha": "exp:0.5:0.99:0.05"}),
     ("tdlab/GridWorld-v0", {"schedule_unit": "step", "epsilon": "linear:0.5:0.1:300"}),
     (dense_env, {"q_init": 1.0, "alpha": 0.2}),
     (short_grid, {"alpha": 0.3, "epsilon": 0.3}),

@@ -26,7 +26,7 @@ Implementation details that matter:
   the engine (numba ``inline="always"``): the calls of a hook that takes the
   whole kernel state cost more, in reference counting, than its update.
   A wrapped ``step`` (a recorder in the tests) sends the agent to its generic
-  Python loop, which calls it (see ``compiled``).
+  Python loop, which calls it (``KernelAlgorithm.compiled``).
 
 The buffer's layout, for compiled kernels (any n-step method can share it):
 the four arrays of an :class:`NStepBuffer`, ``S`` and ``A`` (int64, ``(R, n + 1)``),
@@ -207,17 +207,6 @@ class NStepSarsa(KernelAlgorithm):
 
     def __init__(self, config: NStepSarsaConfig) -> None:
         super().__init__("n-step-sarsa", config)
-
-    @property
-    def compiled(self) -> bool:  # type: ignore[override]
-        """Run the compiled loops, unless ``step`` was wrapped on the instance.
-
-        A wrapper (``tests/test_tabular.py`` records every step to replay the
-        book's pseudocode) must be called at every step, so then the agent runs
-        its generic Python loop, which calls ``self.step`` (the same kernels,
-        the same draws).
-        """
-        return "step" not in vars(self)
 
     def allocate(self, agent: TabularAgent) -> None:
         self.Q = self.new_q(self.config.q_init)

@@ -45,7 +45,7 @@ Implementation details that matter:
   the engine (numba ``inline="always"``): the calls of a hook that takes the
   whole kernel state cost more, in reference counting, than its update.
   A wrapped ``step`` (a recorder in the tests) sends the agent to its generic
-  Python loop, which calls it (see ``compiled``).
+  Python loop, which calls it (``KernelAlgorithm.compiled``).
 """
 
 from __future__ import annotations
@@ -229,17 +229,6 @@ class TraceControl(KernelAlgorithm):
     def __init__(self, kind: str, config: TraceControlConfig) -> None:
         super().__init__(kind, config)
         self.trace = _TRACE_CODE[config.trace]
-
-    @property
-    def compiled(self) -> bool:  # type: ignore[override]
-        """Run the compiled loops, unless ``step`` was wrapped on the instance.
-
-        A wrapper (``tests/test_tabular.py`` records every step to replay the
-        book's pseudocode) must be called at every step, so then the agent runs
-        its generic Python loop, which calls ``self.step`` (the same kernels,
-        the same draws).
-        """
-        return "step" not in vars(self)
 
     def allocate(self, agent: TabularAgent) -> None:
         R, S, A = agent.runs, agent.num_states, agent.num_actions
