@@ -166,10 +166,14 @@ class MCKernelState(NamedTuple):
     ``R`` runs, ``S`` states, ``A`` actions, ``K`` the keys averaged over
     (``S``, or ``S * A`` for control), ``L`` the buffers' capacity. Arrays a
     kind does not use are size-1 placeholders of the right dimension, so every
-    kind shares one compiled engine. Per-run vectors are stacked into a few
-    arrays on purpose: numba updates the reference count of every array of a
-    tuple it passes around, which cost a microsecond an episode with one
-    array per vector.
+    kind shares one compiled engine.
+
+    Speed: a compiled function that takes the state updates the reference
+    count of each of its arrays on entry and exit (two calls into numba's
+    runtime per array). So the hooks are inlined into the engine
+    (``inline="always"``: one Blackjack episode end cost 0.85 us as a call,
+    0.3 us inlined), their helpers take arrays rather than the state, and the
+    per-run vectors are stacked into a few arrays.
     """
 
     kind: int  # PREDICTION, CONTROL_ES, CONTROL_SOFT, OFF_POLICY_CONTROL, OFF_POLICY_PREDICTION
@@ -200,8 +204,7 @@ _LAST_ALPHA, _LAST_EPS, _B_NEXT = 0, 1, 2
 
 
 # ---------------------------------------------------------------------- compiled pieces
-# Helpers take arrays, not the state: code that passes the state across
-# branches makes numba update the reference count of each of its arrays.
+# Helpers take arrays, not the state (see MCKernelState on reference counts).
 @njit(cache=True)
 def _row_max(Q: np.ndarray, i: int, x: int) -> float:
     m = -np.inf
@@ -349,7 +352,7 @@ def _act(kind, Q, act_cum, run_i, run_f, idx, states, eps, st, out):  # type: ig
 
 
 # ---------------------------------------------------------------------- the engine's hooks
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _start(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
     kind, Q, act_cum, run_i, run_f = algo.kind, algo.Q, algo.act_cum, algo.run_i, algo.run_f
     if kind == CONTROL_ES:  # a uniformly random first action
@@ -360,7 +363,7 @@ def _start(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
         _act(kind, Q, act_cum, run_i, run_f, idx, states, eps, st, out)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
     kind, Q, table, act_cum = algo.kind, algo.Q, algo.table, algo.act_cum
     ep_i, ep_f, length, run_i, run_f = algo.ep_i, algo.ep_f, algo.length, algo.run_i, algo.run_f
@@ -390,7 +393,7 @@ def _step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  #
     _act(kind, Q, act_cum, run_i, run_f, run_i[_IDX, :n], run_i[_AT, :n], eps, st, a2)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _end(algo, idx, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
     kind, Q, C, table, counts = algo.kind, algo.Q, algo.C, algo.table, algo.counts
     is_sums, ratio, occ = algo.is_sums, algo.ratio, algo.occ
@@ -427,7 +430,7 @@ def _end(algo, idx, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
         length[i] = 0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _start_states(algo, idx, st, out):  # type: ignore[no-untyped-def]
     kind, es_states, start_state = algo.kind, algo.es_states, algo.start_state
     if kind == CONTROL_ES:
@@ -442,7 +445,7 @@ def _start_states(algo, idx, st, out):  # type: ignore[no-untyped-def]
     return False
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _room(algo):  # type: ignore[no-untyped-def]
     length, cap = algo.length, algo.ep_i.shape[2]
     for i in range(length.size):
@@ -757,13 +760,6 @@ class MonteCarlo(KernelAlgorithm):
             kernels.schedule_params(self.alpha) + kernels.schedule_params(self.epsilon)
         )
         self.averages = self.kind in (PREDICTION, CONTROL_ES, CONTROL_SOFT) and config.alpha is None
-
-    @property
-    def compiled(self) -> bool:  # type: ignore[override]
-        # A step hook set on the instance (a test recording every step wraps it)
-        # must be called: then the agent runs the generic loop, which calls the
-        # hooks; the kernels and their draws are the same either way.
-        return "step" not in self.__dict__
 
     # -- set-up ------------------------------------------------------------------
     def allocate(self, agent: TabularAgent) -> None:
