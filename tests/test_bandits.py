@@ -596,7 +596,9 @@ def test_kernel_compile_errors_become_one_sentence() -> None:
 
     Q, N = np.zeros((2, 3)), np.zeros((2, 3), dtype=np.int64)
     actions, rewards = np.zeros(2, dtype=np.int64), np.zeros(2)
-    with pytest.raises(tdlab.errors.KernelError, match="bandit kernel update_values cannot run") as e:
+    with pytest.raises(
+        tdlab.errors.KernelError, match="bandit kernel update_values cannot run"
+    ) as e:
         kernels.call(kernels.update_values, Q, N, actions, rewards, "fast")
     assert "\n" not in str(e.value) and "str" in str(e.value)
     assert isinstance(e.value, tdlab.errors.TdlabError)

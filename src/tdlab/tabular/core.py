@@ -519,7 +519,8 @@ class TabularAgent:
         target). With ``episodes``, a run that is done stops learning while
         the others finish. ``callback(agent, rows)`` is called after each step
         that finished episodes (rows as in :class:`EpisodeLog`) and when the
-        loop ends (empty rows); returning False stops the loop after that step.
+        loop ends (empty rows); returning False (or ``np.False_``; None goes on) stops
+        the loop after that step.
 
         ``until_step`` and ``until_count`` pause the loop early, for a caller
         that evaluates or checkpoints there: on a model batch exactly when
@@ -622,7 +623,7 @@ class TabularAgent:
             self._s, self._a = s, a
             if callback is not None and rows.size:
                 self._sync_rng()
-                if callback(self, rows) is False:
+                if _stops(callback(self, rows)):
                     stop = True
         self.train_seconds += time.perf_counter() - t_start
         self._sync_rng()
@@ -713,7 +714,7 @@ class TabularAgent:
             self._s, self._a = s.copy(), a.copy()
             if callback is not None and rows is not None:
                 self._sync_rng()
-                if callback(self, rows) is False:
+                if _stops(callback(self, rows)):
                     break
         self.train_seconds += time.perf_counter() - t_start
         self._sync_rng()
@@ -795,7 +796,7 @@ class TabularAgent:
                         self.ep_return[0], self.ep_length[0] = ret, length
                         self._s, self._a = s.copy(), np.array([aa], dtype=np.int64)
                         self._sync_rng()
-                        if callback(self, rows) is False:
+                        if _stops(callback(self, rows)):
                             break
                         step_one = algo.single_stepper()  # type: ignore[attr-defined]
         finally:
@@ -883,7 +884,7 @@ class TabularAgent:
                     self.log.append(rows)
                 if callback is not None and n:
                     sync()
-                    if callback(self, rows) is False:
+                    if _stops(callback(self, rows)):
                         break
         finally:
             sync()
@@ -1016,6 +1017,11 @@ class TabularAgent:
         self.batch.load_state_dict(d["env"])
         self.log = EpisodeLog()
         self.log.append(np.asarray(d["log"], dtype=float).reshape(-1, 6))
+
+
+def _stops(ret: Any) -> bool:
+    """Whether a callback's return value stops the loop: False (NumPy's too), not None."""
+    return ret is not None and not bool(ret)
 
 
 def _pausing(

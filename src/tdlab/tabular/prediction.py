@@ -386,12 +386,6 @@ class TDPrediction(KernelAlgorithm):
         self.lam = float(getattr(config, "lam", 0.0))
         self.trace = str(getattr(config, "trace", "accumulating"))
 
-    @property
-    def compiled(self) -> bool:  # type: ignore[override]
-        # A step wrapped on the instance (tests record every transition that way)
-        # must be called, and only the generic Python loop calls it.
-        return "step" not in vars(self)
-
     def allocate(self, agent: TabularAgent) -> None:
         R, S = agent.runs, agent.num_states
         self.policy = FixedPolicy(self.config.policy, agent)
