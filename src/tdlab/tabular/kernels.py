@@ -382,6 +382,10 @@ def algo_room(algo):  # type: ignore[no-untyped-def]
     raise TypeError("algo_room is called from compiled code only")
 
 
+# numba caches overload implementations too (its typing stubs do not list the option).
+_CACHED: Any = {"cache": True}
+
+
 def _hook(algo: Any, name: str, required: bool) -> Any:
     fn = getattr(getattr(algo, "instance_class", None), name, None)
     if fn is None and required:
@@ -389,7 +393,7 @@ def _hook(algo: Any, name: str, required: bool) -> Any:
     return fn
 
 
-@overload(algo_start, jit_options={"cache": True}, inline="always")
+@overload(algo_start, jit_options=_CACHED, inline="always")
 def _ov_start(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
     fn = _hook(algo, "start_kernel", True)
 
@@ -399,7 +403,7 @@ def _ov_start(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
     return impl
 
 
-@overload(algo_step, jit_options={"cache": True}, inline="always")
+@overload(algo_step, jit_options=_CACHED, inline="always")
 def _ov_step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
     fn = _hook(algo, "step_kernel", True)
 
@@ -409,7 +413,7 @@ def _ov_step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):
     return impl
 
 
-@overload(algo_end, jit_options={"cache": True}, inline="always")
+@overload(algo_end, jit_options=_CACHED, inline="always")
 def _ov_end(algo, idx, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
     fn = _hook(algo, "end_kernel", False)
     if fn is None:
@@ -425,7 +429,7 @@ def _ov_end(algo, idx, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
     return impl
 
 
-@overload(algo_start_states, jit_options={"cache": True}, inline="always")
+@overload(algo_start_states, jit_options=_CACHED, inline="always")
 def _ov_start_states(algo, idx, st, out):  # type: ignore[no-untyped-def]
     fn = _hook(algo, "start_state_kernel", False)
     if fn is None:
@@ -441,7 +445,7 @@ def _ov_start_states(algo, idx, st, out):  # type: ignore[no-untyped-def]
     return impl
 
 
-@overload(algo_room, jit_options={"cache": True}, inline="always")
+@overload(algo_room, jit_options=_CACHED, inline="always")
 def _ov_room(algo):  # type: ignore[no-untyped-def]
     fn = _hook(algo, "room_kernel", False)
     if fn is None:
