@@ -151,10 +151,7 @@ def test_a_wrapped_step_runs_the_generic_loop_with_the_same_numbers(key):
     b.algo.step = step
     a.learn(episodes=10)
     b.learn(episodes=10)
-    if key.startswith("dyna"):  # Dyna-Q is not wrapped by the book tests: it stays compiled
-        assert not calls
-    else:
-        assert len(calls) == b.steps
+    assert len(calls) == b.steps
     assert_same_agents(a, b)
 
 
