@@ -51,8 +51,6 @@ _ONE = np.uint64(1)
 _ZERO = np.uint64(0)
 _TWO53 = 1.0 / 9007199254740992.0
 
-#: Codes of the one-step TD control kinds in the kernels.
-SARSA, EXPECTED_SARSA, Q_LEARNING, DOUBLE_Q = 0, 1, 2, 3
 #: Codes of schedule kinds (see :func:`schedule_params`).
 CONSTANT, LINEAR, EXPONENTIAL = 0, 1, 2
 
@@ -242,97 +240,6 @@ def select_epsilon_greedy(
         r = runs[i]
         x = integers(st, A)
         out[r] = x if out[r] == -1 else out[r]
-
-
-# ---------------------------------------------------------------------- one-step TD control
-@njit(cache=True)
-def td_step(
-    kind: int,
-    Q: np.ndarray,
-    Q2: np.ndarray,
-    s: np.ndarray,
-    a: np.ndarray,
-    r: np.ndarray,
-    s2: np.ndarray,
-    terminated: np.ndarray,
-    active: np.ndarray,
-    alpha: np.ndarray,
-    eps: np.ndarray,
-    gamma: float,
-    st: np.ndarray,
-    all_runs: np.ndarray,
-    greedy: np.ndarray,
-    coin: np.ndarray,
-    a2: np.ndarray,
-) -> None:
-    """Learn from one transition of every run (only where ``active``); next actions into ``a2``.
-
-    ``kind``: :data:`SARSA`, :data:`EXPECTED_SARSA`, :data:`Q_LEARNING` or
-    :data:`DOUBLE_Q`. SARSA picks ``A'`` before it updates (its target needs
-    it); the others update first and pick the next action from the updated
-    table (``Q1 + Q2`` for Double Q). ``alpha`` and ``eps`` are per run, shape
-    ``(R,)``; the target never bootstraps from a terminated transition.
-    """
-    R, A = Q.shape[0], Q.shape[2]
-    if kind == SARSA:
-        select_epsilon_greedy(Q, Q, False, all_runs, s2, eps, st, greedy, a2)
-        for i in range(R):
-            if active[i]:
-                live = 0.0 if terminated[i] else 1.0
-                target = r[i] + gamma * live * Q[i, s2[i], a2[i]]
-                Q[i, s[i], a[i]] += alpha[i] * (target - Q[i, s[i], a[i]])
-        return
-    if kind == Q_LEARNING or kind == EXPECTED_SARSA:
-        for i in range(R):
-            if not active[i]:
-                continue
-            live = 0.0 if terminated[i] else 1.0
-            m = -np.inf
-            for b in range(A):
-                if Q[i, s2[i], b] > m:
-                    m = Q[i, s2[i], b]
-            if kind == Q_LEARNING:
-                v = m
-            else:  # the expectation under the epsilon-greedy policy, greedy ties sharing
-                ties = 0
-                for b in range(A):
-                    if Q[i, s2[i], b] == m:
-                        ties += 1
-                v = 0.0
-                for b in range(A):
-                    g = 1.0 / ties if Q[i, s2[i], b] == m else 0.0
-                    v += (eps[i] / A + (1.0 - eps[i]) * g) * Q[i, s2[i], b]
-            target = r[i] + gamma * live * v
-            Q[i, s[i], a[i]] += alpha[i] * (target - Q[i, s[i], a[i]])
-        select_epsilon_greedy(Q, Q, False, all_runs, s2, eps, st, greedy, a2)
-        return
-    # Double Q: a coin per run picks the table that learns; the other one
-    # evaluates the learner's greedy action (ties at random). Runs of the
-    # first table go first, as in the book's "with probability 0.5".
-    for i in range(R):
-        coin[i] = random(st) < 0.5
-    for first in (True, False):
-        learn = Q if first else Q2
-        judge = Q2 if first else Q
-        for i in range(R):
-            if coin[i] != first:
-                continue
-            x = s2[i]
-            m = -np.inf
-            for b in range(A):
-                if learn[i, x, b] > m:
-                    m = learn[i, x, b]
-            best, key = 0, -1.0
-            for b in range(A):
-                u = random(st)
-                take = (learn[i, x, b] == m) & (u > key)
-                best = b if take else best
-                key = u if take else key
-            if active[i]:
-                live = 0.0 if terminated[i] else 1.0
-                target = r[i] + gamma * live * judge[i, s2[i], best]
-                learn[i, s[i], a[i]] += alpha[i] * (target - learn[i, s[i], a[i]])
-    select_epsilon_greedy(Q, Q2, True, all_runs, s2, eps, st, greedy, a2)
 
 
 # ---------------------------------------------------------------------- the algorithm hooks

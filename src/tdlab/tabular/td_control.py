@@ -31,51 +31,151 @@ from tdlab.tabular import kernels
 from tdlab.tabular.core import TabularAgent, TabularConfig
 from tdlab.tabular.engine import KernelAlgorithm
 
-_KIND_CODE = {
-    "sarsa": kernels.SARSA,
-    "expected-sarsa": kernels.EXPECTED_SARSA,
-    "q-learning": kernels.Q_LEARNING,
-    "double-q": kernels.DOUBLE_Q,
-}
-
 
 @dataclasses.dataclass
 class TDControlConfig(TabularConfig):
     """SARSA, Expected SARSA, Q-learning and Double Q share these (see :class:`TabularConfig`)."""
 
 
-class TDKernelState(NamedTuple):
-    """The per-run state of one-step TD control in the compiled engine."""
-
-    kind: int  # SARSA, EXPECTED_SARSA, Q_LEARNING or DOUBLE_Q (tdlab.tabular.kernels)
-    Q: np.ndarray  # (R, S, A)
-    Q2: np.ndarray  # Double Q's second table (the first one again otherwise)
-    runs: np.ndarray  # arange(R)
-    greedy: np.ndarray  # scratch (R,)
-    coin: np.ndarray  # scratch (R,) bool
-
-
-@njit(cache=True)
-def _start(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
-    kernels.select_epsilon_greedy(
-        algo.Q, algo.Q2, algo.kind == kernels.DOUBLE_Q, idx, states, eps, st, algo.greedy, out
+def _kernel_state(name: str) -> Any:
+    # One state class per kind, so each kind's engine compiles its own update and no other.
+    return NamedTuple(
+        name,
+        [
+            ("Q", np.ndarray),  # (R, S, A)
+            ("Q2", np.ndarray),  # Double Q's second table (the first one again otherwise)
+            ("runs", np.ndarray),  # arange(R)
+            ("greedy", np.ndarray),  # scratch (R,)
+            ("coin", np.ndarray),  # scratch (R,) bool
+        ],
     )
 
 
-@njit(cache=True)
-def _step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
-    kernels.td_step(algo.kind, algo.Q, algo.Q2, s, a, r, s2, term, active, alpha, eps, gamma,
-                    st, algo.runs, algo.greedy, algo.coin, a2)  # fmt: skip
+SarsaKernelState = _kernel_state("SarsaKernelState")
+ExpectedSarsaKernelState = _kernel_state("ExpectedSarsaKernelState")
+QLearningKernelState = _kernel_state("QLearningKernelState")
+DoubleQKernelState = _kernel_state("DoubleQKernelState")
 
 
-TDKernelState.start_kernel = _start  # type: ignore[attr-defined]
-TDKernelState.step_kernel = _step  # type: ignore[attr-defined]
+# The hooks are inlined into the engine: a call passing the state's arrays costs
+# more in reference counting than a one-run update.
+@njit(cache=True, inline="always")
+def _start(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
+    kernels.select_epsilon_greedy(algo.Q, algo.Q, False, idx, states, eps, st, algo.greedy, out)
+
+
+@njit(cache=True, inline="always")
+def _start_double(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
+    # Double Q behaves epsilon-greedily on Q1 + Q2.
+    kernels.select_epsilon_greedy(algo.Q, algo.Q2, True, idx, states, eps, st, algo.greedy, out)
+
+
+@njit(cache=True, inline="always")
+def _sarsa(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
+    # A' first (the target needs it), from the table before the update.
+    Q = algo.Q
+    kernels.select_epsilon_greedy(Q, Q, False, algo.runs, s2, eps, st, algo.greedy, a2)
+    for i in range(Q.shape[0]):
+        if active[i]:
+            live = 0.0 if term[i] else 1.0
+            target = r[i] + gamma * live * Q[i, s2[i], a2[i]]
+            Q[i, s[i], a[i]] += alpha[i] * (target - Q[i, s[i], a[i]])
+
+
+@njit(cache=True, inline="always")
+def _greedy_target(Q, i, x, eps, expected):  # type: ignore[no-untyped-def]
+    # max_b Q(x, b), or its expectation under the epsilon-greedy policy (greedy ties sharing).
+    A = Q.shape[2]
+    m = -np.inf
+    for b in range(A):
+        m = max(m, Q[i, x, b])
+    if not expected:
+        return m
+    ties = 0
+    for b in range(A):
+        ties += 1 if Q[i, x, b] == m else 0
+    v = 0.0
+    for b in range(A):
+        g = 1.0 / ties if Q[i, x, b] == m else 0.0
+        v += (eps / A + (1.0 - eps) * g) * Q[i, x, b]
+    return v
+
+
+@njit(cache=True, inline="always")
+def _q_learning(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
+    # Update first, then A' from the updated table.
+    Q = algo.Q
+    for i in range(Q.shape[0]):
+        if active[i]:
+            live = 0.0 if term[i] else 1.0
+            target = r[i] + gamma * live * _greedy_target(Q, i, s2[i], eps[i], False)
+            Q[i, s[i], a[i]] += alpha[i] * (target - Q[i, s[i], a[i]])
+    kernels.select_epsilon_greedy(Q, Q, False, algo.runs, s2, eps, st, algo.greedy, a2)
+
+
+@njit(cache=True, inline="always")
+def _expected_sarsa(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
+    Q = algo.Q
+    for i in range(Q.shape[0]):
+        if active[i]:
+            live = 0.0 if term[i] else 1.0
+            target = r[i] + gamma * live * _greedy_target(Q, i, s2[i], eps[i], True)
+            Q[i, s[i], a[i]] += alpha[i] * (target - Q[i, s[i], a[i]])
+    kernels.select_epsilon_greedy(Q, Q, False, algo.runs, s2, eps, st, algo.greedy, a2)
+
+
+@njit(cache=True, inline="always")
+def _double_q(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
+    # A coin per run picks the table that learns; the other one evaluates the
+    # learner's greedy action (ties at random). Runs of the first table go
+    # first, as in the book's "with probability 0.5".
+    Q, Q2, coin = algo.Q, algo.Q2, algo.coin
+    R, A = Q.shape[0], Q.shape[2]
+    for i in range(R):
+        coin[i] = kernels.random(st) < 0.5
+    for first in (True, False):
+        learn = Q if first else Q2
+        judge = Q2 if first else Q
+        for i in range(R):
+            if coin[i] != first:
+                continue
+            x = s2[i]
+            m = -np.inf
+            for b in range(A):
+                m = max(m, learn[i, x, b])
+            best, key = 0, -1.0
+            for b in range(A):
+                u = kernels.random(st)
+                take = (learn[i, x, b] == m) & (u > key)
+                best = b if take else best
+                key = u if take else key
+            if active[i]:
+                live = 0.0 if term[i] else 1.0
+                target = r[i] + gamma * live * judge[i, x, best]
+                learn[i, s[i], a[i]] += alpha[i] * (target - learn[i, s[i], a[i]])
+    kernels.select_epsilon_greedy(Q, Q2, True, algo.runs, s2, eps, st, algo.greedy, a2)
+
+
+_STATES = {
+    "sarsa": SarsaKernelState,
+    "expected-sarsa": ExpectedSarsaKernelState,
+    "q-learning": QLearningKernelState,
+    "double-q": DoubleQKernelState,
+}
+for _cls, _step in (
+    (SarsaKernelState, _sarsa),
+    (ExpectedSarsaKernelState, _expected_sarsa),
+    (QLearningKernelState, _q_learning),
+    (DoubleQKernelState, _double_q),
+):
+    _cls.start_kernel = _start_double if _cls is DoubleQKernelState else _start
+    _cls.step_kernel = _step
 
 
 class OneStepTD(KernelAlgorithm):
     """The update rules of this module, chosen by ``kind``, run by the compiled engine.
 
-    The update is :func:`tdlab.tabular.kernels.td_step`; the engine
+    Each kind has its own kernel state class and step hook; the engine
     (:mod:`tdlab.tabular.engine`) runs it on a model batch a chunk of steps per
     call, and once per step on Gymnasium envs.
     """
@@ -84,16 +184,15 @@ class OneStepTD(KernelAlgorithm):
 
     def __init__(self, kind: str, config: TDControlConfig) -> None:
         super().__init__(kind, config)
-        self.kind = _KIND_CODE[kind]
+        self.state_class = _STATES[kind]
 
     def allocate(self, agent: TabularAgent) -> None:
         self.Q = self.new_q(self.config.q_init)
         self.Q2 = self.new_q(self.config.q_init) if self.name == "double-q" else None
 
-    def make_state(self) -> TDKernelState:
+    def make_state(self) -> Any:
         R = self.runs.size
-        return TDKernelState(
-            self.kind,
+        return self.state_class(
             self.Q,
             self.Q if self.Q2 is None else self.Q2,  # the kernels always take two tables
             self.runs,
