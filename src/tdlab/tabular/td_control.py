@@ -102,26 +102,25 @@ def _greedy_target(Q, i, x, eps, expected):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True, inline="always")
-def _q_learning(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
-    # Update first, then A' from the updated table.
+def _off_policy_target_step(algo, s, a, r, s2, term, active, alpha, eps, gamma, st, a2, expected):  # type: ignore[no-untyped-def]
+    # Q-learning (max) or Expected SARSA (expectation): update first, then A' from the new table.
     Q = algo.Q
     for i in range(Q.shape[0]):
         if active[i]:
             live = 0.0 if term[i] else 1.0
-            target = r[i] + gamma * live * _greedy_target(Q, i, s2[i], eps[i], False)
+            target = r[i] + gamma * live * _greedy_target(Q, i, s2[i], eps[i], expected)
             Q[i, s[i], a[i]] += alpha[i] * (target - Q[i, s[i], a[i]])
     kernels.select_epsilon_greedy(Q, Q, False, algo.runs, s2, eps, st, algo.greedy, a2)
 
 
 @njit(cache=True, inline="always")
+def _q_learning(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
+    _off_policy_target_step(algo, s, a, r, s2, term, active, alpha, eps, gamma, st, a2, False)
+
+
+@njit(cache=True, inline="always")
 def _expected_sarsa(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
-    Q = algo.Q
-    for i in range(Q.shape[0]):
-        if active[i]:
-            live = 0.0 if term[i] else 1.0
-            target = r[i] + gamma * live * _greedy_target(Q, i, s2[i], eps[i], True)
-            Q[i, s[i], a[i]] += alpha[i] * (target - Q[i, s[i], a[i]])
-    kernels.select_epsilon_greedy(Q, Q, False, algo.runs, s2, eps, st, algo.greedy, a2)
+    _off_policy_target_step(algo, s, a, r, s2, term, active, alpha, eps, gamma, st, a2, True)
 
 
 @njit(cache=True, inline="always")
