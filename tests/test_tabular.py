@@ -31,7 +31,7 @@ from tdlab.errors import ConfigError, UnknownNameError
 from tdlab.explore import epsilon_greedy_probs
 from tdlab.mdp import evaluate_policy, from_env, solve
 from tdlab.mdp.solvers import start_value
-from tdlab.tabular.mc import discounted_returns, mc_update, occurrence_index
+from tdlab.tabular.mc import discounted_returns, mc_update
 from tdlab.tabular.utils import format_q_table, greedy_policy_from_q, rms_error
 
 CONTROL = [
@@ -203,7 +203,6 @@ def test_mc_update_matches_the_books_loops():
                 table, counts if alpha is None else None, rows, keys, G, valid, first_visit, alpha
             )
             np.testing.assert_allclose(table, want, rtol=0, atol=1e-12)
-    assert occurrence_index(np.array([2, 2, 1, 2])).tolist() == [0, 1, 0, 2]
 
 
 # ---------------------------------------------------------------------- exact special cases

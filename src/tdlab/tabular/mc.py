@@ -494,22 +494,6 @@ def discounted_returns(
     return out
 
 
-def occurrence_index(keys: np.ndarray) -> np.ndarray:
-    """For each entry of ``keys`` (1-D, in time order), how many earlier entries share its key.
-
-    >>> occurrence_index(np.array([3, 1, 3, 3, 1])).tolist()
-    [0, 0, 1, 2, 1]
-    """
-    order = np.argsort(keys, kind="stable")
-    g = keys[order]
-    pos = np.arange(g.size)
-    first = np.r_[True, g[1:] != g[:-1]] if g.size else np.zeros(0, dtype=bool)
-    group_start = np.maximum.accumulate(np.where(first, pos, 0)) if g.size else pos
-    out = np.empty(g.size, dtype=np.int64)
-    out[order] = pos - group_start
-    return out
-
-
 @njit(cache=True)
 def _update_batch(table, counts, averages, rows, keys, G, lengths, first_visit, alpha, occ):  # type: ignore[no-untyped-def]
     for e in range(rows.size):
