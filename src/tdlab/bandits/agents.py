@@ -322,10 +322,11 @@ class ValuePolicy:
         if self.epsilon is not None:
             steps = np.arange(t0, t0 + out[0].size, dtype=float)
             eps = np.ascontiguousarray(self.epsilon(steps), dtype=np.float64)
-            K.call(K.run_epsilon_greedy, v.Q, v.N, v.step_size, eps, rng, *_testbed(batch), *out)
+            args = (v.Q, v.N, v.step_size, eps, rng, *_testbed(batch), *out)
+            K.with_pcg_state(K.run_epsilon_greedy, *args)
         else:
             args = (v.Q, v.N, v.step_size, self.c, int(t0), rng)
-            K.call(K.run_ucb, *args, *_testbed(batch), *out)
+            K.with_pcg_state(K.run_ucb, *args, *_testbed(batch), *out)
 
     def greedy(self, rows: Rows) -> np.ndarray:
         return np.argmax(self.values.Q[rows], axis=-1)
@@ -395,7 +396,7 @@ class ThompsonPolicy:
             )
         K, v = _kernels(), self.values
         args = (v.Q, v.N, *self._gaussian(), rng, *_testbed(batch), *out)
-        K.call(K.run_thompson_gaussian, *args)
+        K.with_pcg_state(K.run_thompson_gaussian, *args)
 
     def greedy(self, rows: Rows) -> np.ndarray:
         return np.argmax(self.posterior_mean(rows), axis=-1)
@@ -460,7 +461,7 @@ class GradientPolicy:
     ) -> None:
         K, n = _kernels(), int(self.reward_count[0])
         args = (self.H, float(self.alpha), bool(self.baseline), self.reward_mean, n, rng)
-        K.call(K.run_gradient, *args, *_testbed(batch), *out)
+        K.with_pcg_state(K.run_gradient, *args, *_testbed(batch), *out)
         self.reward_count[0] = n + out[0].size
         self._pi = None
 

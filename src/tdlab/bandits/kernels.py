@@ -18,7 +18,11 @@ Implementation details that matter:
   state advances with the kernel's draws and remains the whole RNG state of a
   checkpoint. numba's ``standard_normal``, ``random``, ``integers`` and
   ``beta`` follow numpy's algorithms, so the testbed's draws are the numbers
-  ``Generator.standard_normal`` gives.
+  ``Generator.standard_normal`` gives. The chunk kernels (``run_*``) take the generators as ``uint64[6]`` copies of
+  their PCG64 states instead (:func:`with_pcg_state`) and draw with the tabular
+  engine's inline re-implementations of ``Generator.random()`` and
+  ``standard_normal()`` (NumPy's ziggurat): the same numbers, in less time than
+  numba's call through the bit generator per draw.
 * Loops run step-major (every run's step ``t`` before any run's step
   ``t + 1``) and in run order, so the sequence of draws from each generator does
   not depend on where the caller cuts the chunks: a run learned in one call, in
@@ -50,14 +54,62 @@ import math
 from typing import Any
 
 import numpy as np
-from numba import njit
+from numba import njit, types
+from numba.extending import overload
 
 from tdlab.errors import call_kernel
+from tdlab.tabular import kernels as pcg
+
+# numba caches overload implementations too (its typing stubs do not list the option).
+_CACHED: Any = {"cache": True}
+
+
+def with_pcg_state(kernel: Any, *args: Any) -> Any:
+    """``call(kernel, *args)`` with every Generator in ``args`` replaced by its PCG64 state array.
+
+    The kernel draws from the copies (:func:`uniform`, :func:`std_normal`: the
+    same numbers, without numba's call through the bit generator per draw);
+    the advanced states go back into the Generators, which stay the whole RNG
+    state of a checkpoint.
+    """
+    gens = [a for a in args if isinstance(a, np.random.Generator)]
+    states = [pcg.rng_state(g) for g in gens]
+    by_id = {id(g): st for g, st in zip(gens, states, strict=True)}
+    try:
+        return call(kernel, *(by_id.get(id(a), a) for a in args))
+    finally:
+        for g, st in zip(gens, states, strict=True):
+            pcg.set_rng_state(g, st)
 
 
 def call(kernel: Any, *args: Any) -> Any:
     """``kernel(*args)`` through :func:`tdlab.errors.call_kernel` (a compile error is one sentence)."""
     return call_kernel(kernel, *args, family="bandit")
+
+
+# ---------------------------------------------------------------------- draws
+def uniform(rng: Any) -> float:
+    """``rng.random()`` in compiled code, from a Generator or a PCG64 state array."""
+    raise TypeError("uniform is called from compiled code only")
+
+
+def std_normal(rng: Any) -> float:
+    """``rng.standard_normal()`` in compiled code, from a Generator or a PCG64 state array."""
+    raise TypeError("std_normal is called from compiled code only")
+
+
+@overload(uniform, jit_options=_CACHED, inline="always")
+def _ov_uniform(rng):  # type: ignore[no-untyped-def]
+    if isinstance(rng, types.Array):  # the uint64[6] state of pcg.rng_state
+        return lambda rng: pcg.random(rng)
+    return lambda rng: rng.random()
+
+
+@overload(std_normal, jit_options=_CACHED, inline="always")
+def _ov_std_normal(rng):  # type: ignore[no-untyped-def]
+    if isinstance(rng, types.Array):
+        return lambda rng: pcg.normal(rng)
+    return lambda rng: rng.standard_normal()
 
 
 # ---------------------------------------------------------------------- per-run pieces
@@ -240,7 +292,7 @@ def walk(q: np.ndarray, walk_std: float, rng: Any) -> None:
     """Exercise 2.5's random walk: every true value takes an ``N(0, walk_std^2)`` step."""
     for r in range(q.shape[0]):
         for a in range(q.shape[1]):
-            q[r, a] += walk_std * rng.standard_normal()
+            q[r, a] += walk_std * std_normal(rng)
 
 
 # ---------------------------------------------------------------------- per-step kernels
@@ -261,7 +313,7 @@ def testbed_step(
     """Pull ``actions[r]`` in every run of the testbed; writes reward, regret and hit (R,)."""
     for r in range(q.shape[0]):
         picked = q[r, actions[r]]
-        reward[r] = picked + reward_std * rng.standard_normal()
+        reward[r] = picked + reward_std * std_normal(rng)
         regret[r] = best[r] - picked
         hit[r] = 1.0 if regret[r] == 0.0 else 0.0
     if nonstationary:
@@ -277,11 +329,11 @@ def select_epsilon_greedy(
     k = Q.shape[1]
     for i in range(rows.size):
         r = rows[i]
-        if rng.random() < epsilon:  # S&B 2.2: a uniformly random arm
-            out[i] = int(rng.random() * k)
+        if uniform(rng) < epsilon:  # S&B 2.2: a uniformly random arm
+            out[i] = int(uniform(rng) * k)
         else:
             a = unique_argmax(Q, r)
-            out[i] = a if a >= 0 else nth_max(Q, r, rng.random())
+            out[i] = a if a >= 0 else nth_max(Q, r, uniform(rng))
 
 
 @njit(cache=True)
@@ -295,7 +347,7 @@ def select_ucb(
         r = rows[i]
         ucb_scores(Q, N, r, log_t, c, score)
         a = unique_argmax(score, 0)
-        out[i] = a if a >= 0 else nth_max(score, 0, rng.random())
+        out[i] = a if a >= 0 else nth_max(score, 0, uniform(rng))
 
 
 @njit(cache=True)
@@ -315,10 +367,10 @@ def select_thompson_gaussian(
     for i in range(rows.size):
         r = rows[i]
         for b in range(k):
-            z[b] = rng.standard_normal()
+            z[b] = std_normal(rng)
         thompson_scores(Q, N, r, noise_std, prior_mean, prior_std, z, score)
         a = unique_argmax(score, 0)
-        out[i] = a if a >= 0 else nth_max(score, 0, rng.random())
+        out[i] = a if a >= 0 else nth_max(score, 0, uniform(rng))
 
 
 @njit(cache=True)
@@ -338,7 +390,7 @@ def select_thompson_beta(
         for b in range(S.shape[1]):  # a draw from every arm's Beta posterior
             score[0, b] = rng.beta(S[r, b] + prior_alpha, N[r, b] - S[r, b] + prior_beta)
         a = unique_argmax(score, 0)
-        out[i] = a if a >= 0 else nth_max(score, 0, rng.random())
+        out[i] = a if a >= 0 else nth_max(score, 0, uniform(rng))
 
 
 @njit(cache=True)
@@ -348,7 +400,7 @@ def select_gradient(
     """Soft-max arms of the runs ``rows`` into ``out``; their policies into ``pi`` (rows, k)."""
     for i in range(rows.size):
         softmax(H, rows[i], pi, i)
-        out[i] = sample_arm(pi, i, rng.random())
+        out[i] = sample_arm(pi, i, uniform(rng))
 
 
 @njit(cache=True)
@@ -434,7 +486,7 @@ def run_epsilon_greedy(
     N: np.ndarray,
     alpha: float,
     epsilon: np.ndarray,
-    rng: Any,
+    st: np.ndarray,
     q: np.ndarray,
     best: np.ndarray,
     optimal: np.ndarray,
@@ -451,12 +503,12 @@ def run_epsilon_greedy(
     for i in range(out_reward.size):
         sum_reward = sum_hit = sum_regret = 0.0
         for r in range(R):
-            if rng.random() < epsilon[i]:
-                a = int(rng.random() * k)
+            if uniform(st) < epsilon[i]:
+                a = int(uniform(st) * k)
             else:
                 a = unique_argmax(Q, r)
-                a = a if a >= 0 else nth_max(Q, r, rng.random())
-            reward, regret = _pull(q, best, r, a, reward_std, env_rng.standard_normal())
+                a = a if a >= 0 else nth_max(Q, r, uniform(st))
+            reward, regret = _pull(q, best, r, a, reward_std, std_normal(env_rng))
             update_value(Q, N, r, a, reward, alpha)
             sum_reward += reward
             sum_regret += regret
@@ -472,7 +524,7 @@ def run_ucb(
     alpha: float,
     c: float,
     t0: int,
-    rng: Any,
+    st: np.ndarray,
     q: np.ndarray,
     best: np.ndarray,
     optimal: np.ndarray,
@@ -493,8 +545,8 @@ def run_ucb(
         for r in range(R):
             ucb_scores(Q, N, r, log_t, c, score)
             a = unique_argmax(score, 0)
-            a = a if a >= 0 else nth_max(score, 0, rng.random())
-            reward, regret = _pull(q, best, r, a, reward_std, env_rng.standard_normal())
+            a = a if a >= 0 else nth_max(score, 0, uniform(st))
+            reward, regret = _pull(q, best, r, a, reward_std, std_normal(env_rng))
             update_value(Q, N, r, a, reward, alpha)
             sum_reward += reward
             sum_regret += regret
@@ -529,11 +581,11 @@ def run_thompson_gaussian(
         sum_reward = sum_hit = sum_regret = 0.0
         for r in range(R):
             for b in range(k):
-                z[b] = rng.standard_normal()
+                z[b] = std_normal(rng)
             thompson_scores(Q, N, r, noise_std, prior_mean, prior_std, z, score)
             a = unique_argmax(score, 0)
-            a = a if a >= 0 else nth_max(score, 0, rng.random())
-            reward, regret = _pull(q, best, r, a, reward_std, env_rng.standard_normal())
+            a = a if a >= 0 else nth_max(score, 0, uniform(rng))
+            reward, regret = _pull(q, best, r, a, reward_std, std_normal(env_rng))
             update_value(Q, N, r, a, reward, 0.0)
             sum_reward += reward
             sum_regret += regret
@@ -549,7 +601,7 @@ def run_gradient(
     baseline: bool,
     reward_mean: np.ndarray,
     count: int,
-    rng: Any,
+    st: np.ndarray,
     q: np.ndarray,
     best: np.ndarray,
     optimal: np.ndarray,
@@ -569,8 +621,8 @@ def run_gradient(
         sum_reward = sum_hit = sum_regret = 0.0
         for r in range(R):
             softmax(H, r, pi, 0)
-            a = sample_arm(pi, 0, rng.random())
-            reward, regret = _pull(q, best, r, a, reward_std, env_rng.standard_normal())
+            a = sample_arm(pi, 0, uniform(st))
+            reward, regret = _pull(q, best, r, a, reward_std, std_normal(env_rng))
             learn_preferences(H, r, pi, 0, a, reward, alpha, baseline, reward_mean, n)
             sum_reward += reward
             sum_regret += regret

@@ -1,12 +1,14 @@
-"""numba's disk cache for the tabular kernels, keyed by the source of the whole package.
+"""numba's disk cache for the tabular and bandit kernels, keyed by the source of both packages.
 
 numba stamps a cached kernel with the source of the file that defines it,
 and nothing else. The tabular engine (:func:`tdlab.tabular.kernels.model_chunk`)
 compiles each algorithm's hooks, defined in that algorithm's module, into
 itself; an edit to ``traces.py`` alone would leave the cached engine for
 SARSA(lambda) stale and in use. The locators installed here stamp every
-kernel of ``tdlab/tabular`` with the source of all of ``tdlab/tabular/*.py``
-instead, so any edit there recompiles them, and nothing else changes: the
+kernel of ``tdlab/tabular`` and ``tdlab/bandits`` (whose chunk kernels inline
+the tabular PCG64) with the source of all of ``tdlab/tabular/*.py`` and
+``tdlab/bandits/*.py`` instead, so any edit there recompiles them, and nothing
+else changes: the
 cache lives where numba would put it (``NUMBA_CACHE_DIR``, the package's
 ``__pycache__``, or the user-wide cache).
 
@@ -21,7 +23,10 @@ import hashlib
 import os
 from typing import Any
 
-_DIR = os.path.dirname(os.path.abspath(__file__))
+_DIRS = tuple(
+    os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), d)
+    for d in ("tabular", "bandits")
+)
 _stamp: str | None = None
 
 
@@ -29,16 +34,17 @@ def _package_stamp() -> str:
     global _stamp
     if _stamp is None:
         h = hashlib.sha256()
-        for name in sorted(os.listdir(_DIR)):
-            if name.endswith(".py"):
-                with open(os.path.join(_DIR, name), "rb") as f:
-                    h.update(name.encode() + b"\0" + f.read())
+        for d in _DIRS:
+            for name in sorted(os.listdir(d)):
+                if name.endswith(".py"):
+                    with open(os.path.join(d, name), "rb") as f:
+                        h.update(name.encode() + b"\0" + f.read())
         _stamp = h.hexdigest()
     return _stamp
 
 
 def _ours(py_file: str) -> bool:
-    return os.path.dirname(os.path.abspath(py_file)) == _DIR
+    return os.path.dirname(os.path.abspath(py_file)) in _DIRS
 
 
 def install() -> None:

@@ -19,11 +19,9 @@ draws exactly the numbers the numpy calls ``rng.random(...)`` and
 ``rng.integers(0, A, size)`` would draw, in the same order; the state goes
 back into the ``np.random.Generator`` after each chunk, and the checkpoint
 keeps holding ordinary Generator states (it never needs to know numba
-exists). Algorithms not compiled yet draw from the same Generators, so a
-compiled algorithm and an uncompiled one with the same random draws (SARSA
-and n-step SARSA with n = 1) still give identical tables. The one exception is
-Gaussian reward noise (``FiniteMDP.reward_std``): the kernels draw it by
-Marsaglia's polar method from the same stream, not by NumPy's ziggurat.
+exists). Gaussian reward noise (``FiniteMDP.reward_std``) is NumPy's
+``standard_normal`` too (:func:`normal`, its ziggurat), so the compiled
+engine and the numpy model sampler draw the same rewards.
 
 Kernels take plain arrays and scalars, always float64 / int64 / bool (the
 Python side converts up front), so one signature is compiled per kernel and a
@@ -37,6 +35,7 @@ from typing import Any, NamedTuple
 import numpy as np
 from numba import njit
 from numba.extending import overload
+from numba.np.random import _constants as _zc
 
 from tdlab.errors import ConfigError
 
@@ -50,6 +49,15 @@ _U63 = np.uint64(63)
 _ONE = np.uint64(1)
 _ZERO = np.uint64(0)
 _TWO53 = 1.0 / 9007199254740992.0
+_U8 = np.uint64(8)
+_U255 = np.uint64(255)
+_M52 = np.uint64(0x000FFFFFFFFFFFFF)
+# NumPy's ziggurat tables for the standard normal (numba keeps a copy for its Generator support).
+_KI = np.asarray(_zc.ki_double, dtype=np.uint64)
+_WI = np.asarray(_zc.wi_double, dtype=np.float64)
+_FI = np.asarray(_zc.fi_double, dtype=np.float64)
+_NOR_R = float(_zc.ziggurat_nor_r)
+_NOR_INV_R = float(_zc.ziggurat_nor_inv_r)
 
 #: Codes of schedule kinds (see :func:`schedule_params`).
 CONSTANT, LINEAR, EXPONENTIAL = 0, 1, 2
@@ -146,15 +154,35 @@ def integers(st: np.ndarray, n: int) -> int:
     return np.int64(m >> _U32)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def normal(st: np.ndarray) -> float:
-    """A standard normal draw (Marsaglia's polar method; not NumPy's ziggurat)."""
+    """A standard normal draw, as NumPy's ``Generator.standard_normal()`` (its ziggurat).
+
+    The 256-layer ziggurat of NumPy's ``random_standard_normal`` (Marsaglia &
+    Tsang 2000, with NumPy's tables, which numba ships for its own Generator
+    support): one 64-bit draw gives the layer (8 bits), the sign (1) and a
+    52-bit magnitude, accepted at once 99.3% of the time; the tail and the
+    wedges draw doubles as NumPy does.
+    """
     while True:
-        x = 2.0 * random(st) - 1.0
-        y = 2.0 * random(st) - 1.0
-        q = x * x + y * y
-        if 0.0 < q < 1.0:
-            return x * np.sqrt(-2.0 * np.log(q) / q)
+        r = next_uint64(st)
+        idx = r & _U255
+        r >>= _U8
+        sign = r & _ONE
+        rabs = (r >> _ONE) & _M52
+        x = float(rabs) * _WI[idx]
+        if sign != _ZERO:
+            x = -x
+        if rabs < _KI[idx]:
+            return x
+        if idx == _ZERO:
+            while True:
+                xx = -_NOR_INV_R * np.log1p(-random(st))
+                yy = -np.log1p(-random(st))
+                if yy + yy > xx * xx:
+                    return -(_NOR_R + xx) if (rabs >> _U8) & _ONE else _NOR_R + xx
+        elif (_FI[idx - 1] - _FI[idx]) * random(st) + _FI[idx] < np.exp(-0.5 * x * x):
+            return x
 
 
 # ---------------------------------------------------------------------- schedules
