@@ -916,6 +916,29 @@ def test_kernel_rng_draws_numpys_pcg64_numbers():
         assert np.array_equal(gen.random(5), ref.random(5))
 
 
+def test_kernel_normals_are_numpys_standard_normal():
+    # NumPy's ziggurat on the PCG64 state: the numbers Generator.standard_normal draws
+    # (n = 200,000 reaches the rare tail and wedge branches), and the state goes back.
+    from numba import njit
+
+    from tdlab.tabular import kernels
+
+    @njit
+    def draws(st, n):
+        out = np.empty(n)
+        for i in range(n):
+            out[i] = kernels.normal(st)
+        return out
+
+    for seed in (0, 1, 2):
+        gen, ref = np.random.default_rng(seed), np.random.default_rng(seed)
+        st = kernels.rng_state(gen)
+        for n in (1, 5, 200_000):
+            assert np.array_equal(draws(st, n), ref.standard_normal(n))
+        kernels.set_rng_state(gen, st)
+        assert gen.bit_generator.state == ref.bit_generator.state
+
+
 def _dense_env(S: int = 24, A: int = 3, seed: int = 0):
     # Every state reaches every other one: more successors than the padded
     # sampler table takes, so the kernel's binary search runs.
