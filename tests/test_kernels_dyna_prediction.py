@@ -47,8 +47,7 @@ def make(key: str, env, runs: int = 1, seed: int = 0, **kw):
 def dense_env(S: int = 20, A: int = 3, seed: int = 1):
     """A finite env whose every state reaches every other: the kernel's binary-search sampler.
 
-    State 0 is terminal; rewards differ per (s, a, s') (no reward noise: the
-    kernels draw it by Marsaglia's method, the numpy sampler by NumPy's ziggurat).
+    State 0 is terminal; rewards differ per (s, a, s'), without reward noise.
     """
     from tdlab.envs.base import FiniteEnv
     from tdlab.mdp import FiniteMDP
