@@ -74,3 +74,15 @@ def test_exponential_schedules_agree_bit_for_bit_between_the_loops():
     b._sync_rng()
     assert np.array_equal(a.algo.Q, b.algo.Q)
     assert a.rng.bit_generator.state == b.rng.bit_generator.state
+
+
+def test_a_kernel_that_cannot_compile_is_one_sentence():
+    import pytest
+
+    from tdlab.errors import KernelError, TdlabError, call_kernel
+    from tdlab.tabular import kernels
+
+    with pytest.raises(KernelError, match="tabular kernel schedule_values cannot run") as e:
+        call_kernel(kernels.schedule_values, "p", 0, np.zeros(2), np.zeros(2), family="tabular")
+    assert "\n" not in str(e.value) and "str" in str(e.value)
+    assert isinstance(e.value, TdlabError)
