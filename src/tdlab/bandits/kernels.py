@@ -21,8 +21,8 @@ Implementation details that matter:
   ``Generator.standard_normal`` gives. The chunk kernels (``run_*``) take the generators as ``uint64[6]`` copies of
   their PCG64 states instead (:func:`with_pcg_state`) and draw with the tabular
   engine's inline re-implementations of ``Generator.random()`` and
-  ``standard_normal()`` (NumPy's ziggurat): the same numbers, in less time than
-  numba's call through the bit generator per draw.
+  ``standard_normal()`` (NumPy's ziggurat): the same numbers, without numba's
+  call through the bit generator per draw.
 * Loops run step-major (every run's step ``t`` before any run's step
   ``t + 1``) and in run order, so the sequence of draws from each generator does
   not depend on where the caller cuts the chunks: a run learned in one call, in
@@ -67,7 +67,7 @@ _CACHED: Any = {"cache": True}
 def with_pcg_state(kernel: Any, *args: Any) -> Any:
     """``call(kernel, *args)`` with every Generator in ``args`` replaced by its PCG64 state array.
 
-    The kernel draws from the copies (:func:`uniform`, :func:`std_normal`: the
+    The kernel draws from the copies (:func:`tdlab.tabular.kernels.random` and ``normal``: the
     same numbers, without numba's call through the bit generator per draw);
     the advanced states go back into the Generators, which stay the whole RNG
     state of a checkpoint.
@@ -88,24 +88,16 @@ def call(kernel: Any, *args: Any) -> Any:
 
 
 # ---------------------------------------------------------------------- draws
-def uniform(rng: Any) -> float:
-    """``rng.random()`` in compiled code, from a Generator or a PCG64 state array."""
-    raise TypeError("uniform is called from compiled code only")
-
-
 def std_normal(rng: Any) -> float:
-    """``rng.standard_normal()`` in compiled code, from a Generator or a PCG64 state array."""
+    """``rng.standard_normal()`` in compiled code, from a Generator or a PCG64 state array.
+
+    Only :func:`walk` needs it: the per-step testbed passes a Generator, the
+    chunk kernels a state. (Inlining it puts a numba IR check on edge.)
+    """
     raise TypeError("std_normal is called from compiled code only")
 
 
-@overload(uniform, jit_options=_CACHED, inline="always")
-def _ov_uniform(rng):  # type: ignore[no-untyped-def]
-    if isinstance(rng, types.Array):  # the uint64[6] state of pcg.rng_state
-        return lambda rng: pcg.random(rng)
-    return lambda rng: rng.random()
-
-
-@overload(std_normal, jit_options=_CACHED, inline="always")
+@overload(std_normal, jit_options=_CACHED)
 def _ov_std_normal(rng):  # type: ignore[no-untyped-def]
     if isinstance(rng, types.Array):
         return lambda rng: pcg.normal(rng)
@@ -313,7 +305,7 @@ def testbed_step(
     """Pull ``actions[r]`` in every run of the testbed; writes reward, regret and hit (R,)."""
     for r in range(q.shape[0]):
         picked = q[r, actions[r]]
-        reward[r] = picked + reward_std * std_normal(rng)
+        reward[r] = picked + reward_std * rng.standard_normal()
         regret[r] = best[r] - picked
         hit[r] = 1.0 if regret[r] == 0.0 else 0.0
     if nonstationary:
@@ -329,11 +321,11 @@ def select_epsilon_greedy(
     k = Q.shape[1]
     for i in range(rows.size):
         r = rows[i]
-        if uniform(rng) < epsilon:  # S&B 2.2: a uniformly random arm
-            out[i] = int(uniform(rng) * k)
+        if rng.random() < epsilon:  # S&B 2.2: a uniformly random arm
+            out[i] = int(rng.random() * k)
         else:
             a = unique_argmax(Q, r)
-            out[i] = a if a >= 0 else nth_max(Q, r, uniform(rng))
+            out[i] = a if a >= 0 else nth_max(Q, r, rng.random())
 
 
 @njit(cache=True)
@@ -347,7 +339,7 @@ def select_ucb(
         r = rows[i]
         ucb_scores(Q, N, r, log_t, c, score)
         a = unique_argmax(score, 0)
-        out[i] = a if a >= 0 else nth_max(score, 0, uniform(rng))
+        out[i] = a if a >= 0 else nth_max(score, 0, rng.random())
 
 
 @njit(cache=True)
@@ -367,10 +359,10 @@ def select_thompson_gaussian(
     for i in range(rows.size):
         r = rows[i]
         for b in range(k):
-            z[b] = std_normal(rng)
+            z[b] = rng.standard_normal()
         thompson_scores(Q, N, r, noise_std, prior_mean, prior_std, z, score)
         a = unique_argmax(score, 0)
-        out[i] = a if a >= 0 else nth_max(score, 0, uniform(rng))
+        out[i] = a if a >= 0 else nth_max(score, 0, rng.random())
 
 
 @njit(cache=True)
@@ -390,7 +382,7 @@ def select_thompson_beta(
         for b in range(S.shape[1]):  # a draw from every arm's Beta posterior
             score[0, b] = rng.beta(S[r, b] + prior_alpha, N[r, b] - S[r, b] + prior_beta)
         a = unique_argmax(score, 0)
-        out[i] = a if a >= 0 else nth_max(score, 0, uniform(rng))
+        out[i] = a if a >= 0 else nth_max(score, 0, rng.random())
 
 
 @njit(cache=True)
@@ -400,7 +392,7 @@ def select_gradient(
     """Soft-max arms of the runs ``rows`` into ``out``; their policies into ``pi`` (rows, k)."""
     for i in range(rows.size):
         softmax(H, rows[i], pi, i)
-        out[i] = sample_arm(pi, i, uniform(rng))
+        out[i] = sample_arm(pi, i, rng.random())
 
 
 @njit(cache=True)
@@ -503,12 +495,12 @@ def run_epsilon_greedy(
     for i in range(out_reward.size):
         sum_reward = sum_hit = sum_regret = 0.0
         for r in range(R):
-            if uniform(st) < epsilon[i]:
-                a = int(uniform(st) * k)
+            if pcg.random(st) < epsilon[i]:
+                a = int(pcg.random(st) * k)
             else:
                 a = unique_argmax(Q, r)
-                a = a if a >= 0 else nth_max(Q, r, uniform(st))
-            reward, regret = _pull(q, best, r, a, reward_std, std_normal(env_rng))
+                a = a if a >= 0 else nth_max(Q, r, pcg.random(st))
+            reward, regret = _pull(q, best, r, a, reward_std, pcg.normal(env_rng))
             update_value(Q, N, r, a, reward, alpha)
             sum_reward += reward
             sum_regret += regret
@@ -545,8 +537,8 @@ def run_ucb(
         for r in range(R):
             ucb_scores(Q, N, r, log_t, c, score)
             a = unique_argmax(score, 0)
-            a = a if a >= 0 else nth_max(score, 0, uniform(st))
-            reward, regret = _pull(q, best, r, a, reward_std, std_normal(env_rng))
+            a = a if a >= 0 else nth_max(score, 0, pcg.random(st))
+            reward, regret = _pull(q, best, r, a, reward_std, pcg.normal(env_rng))
             update_value(Q, N, r, a, reward, alpha)
             sum_reward += reward
             sum_regret += regret
@@ -581,11 +573,11 @@ def run_thompson_gaussian(
         sum_reward = sum_hit = sum_regret = 0.0
         for r in range(R):
             for b in range(k):
-                z[b] = std_normal(rng)
+                z[b] = pcg.normal(rng)
             thompson_scores(Q, N, r, noise_std, prior_mean, prior_std, z, score)
             a = unique_argmax(score, 0)
-            a = a if a >= 0 else nth_max(score, 0, uniform(rng))
-            reward, regret = _pull(q, best, r, a, reward_std, std_normal(env_rng))
+            a = a if a >= 0 else nth_max(score, 0, pcg.random(rng))
+            reward, regret = _pull(q, best, r, a, reward_std, pcg.normal(env_rng))
             update_value(Q, N, r, a, reward, 0.0)
             sum_reward += reward
             sum_regret += regret
@@ -621,8 +613,8 @@ def run_gradient(
         sum_reward = sum_hit = sum_regret = 0.0
         for r in range(R):
             softmax(H, r, pi, 0)
-            a = sample_arm(pi, 0, uniform(st))
-            reward, regret = _pull(q, best, r, a, reward_std, std_normal(env_rng))
+            a = sample_arm(pi, 0, pcg.random(st))
+            reward, regret = _pull(q, best, r, a, reward_std, pcg.normal(env_rng))
             learn_preferences(H, r, pi, 0, a, reward, alpha, baseline, reward_mean, n)
             sum_reward += reward
             sum_regret += regret

@@ -161,28 +161,34 @@ def normal(st: np.ndarray) -> float:
     The 256-layer ziggurat of NumPy's ``random_standard_normal`` (Marsaglia &
     Tsang 2000, with NumPy's tables, which numba ships for its own Generator
     support): one 64-bit draw gives the layer (8 bits), the sign (1) and a
-    52-bit magnitude, accepted at once 99.3% of the time; the tail and the
-    wedges draw doubles as NumPy does.
+    52-bit magnitude, accepted at once 99.3% of the time; the tail (layer 0)
+    and the wedges draw doubles as NumPy does. One exit (breaks, not returns
+    inside the loops): numba inlines this function, and its IR checks object
+    to returns inside inlined loops.
     """
+    x = 0.0
     while True:
         r = next_uint64(st)
         idx = r & _U255
         r >>= _U8
-        sign = r & _ONE
         rabs = (r >> _ONE) & _M52
         x = float(rabs) * _WI[idx]
-        if sign != _ZERO:
+        if (r & _ONE) != _ZERO:
             x = -x
         if rabs < _KI[idx]:
-            return x
+            break
         if idx == _ZERO:
+            xx = 0.0
             while True:
                 xx = -_NOR_INV_R * np.log1p(-random(st))
                 yy = -np.log1p(-random(st))
                 if yy + yy > xx * xx:
-                    return -(_NOR_R + xx) if (rabs >> _U8) & _ONE else _NOR_R + xx
-        elif (_FI[idx - 1] - _FI[idx]) * random(st) + _FI[idx] < np.exp(-0.5 * x * x):
-            return x
+                    break
+            x = -(_NOR_R + xx) if (rabs >> _U8) & _ONE else _NOR_R + xx
+            break
+        if (_FI[idx - 1] - _FI[idx]) * random(st) + _FI[idx] < np.exp(-0.5 * x * x):
+            break
+    return x
 
 
 # ---------------------------------------------------------------------- schedules
