@@ -746,10 +746,13 @@ class TabularAgent:
             int(self.ep_length[0]),
             int(self.run_steps[0]),
         )
-        step_goal = target_steps if target_steps is not None else np.iinfo(np.int64).max
-        aa, ss, steps = int(a[0]), int(s[0]), self.steps
+        big = np.iinfo(np.int64).max
+        step_goal = target_steps if target_steps is not None else big
+        eps_goal = target_eps if target_eps is not None else big
+        # Python numbers in the loop: a numpy scalar read or write costs more than the kernel call.
+        aa, ss, steps, episodes = int(a[0]), int(s[0]), self.steps, int(self.episodes[0])
         try:
-            while steps < step_goal and (target_eps is None or self.episodes[0] < target_eps):
+            while steps < step_goal and episodes < eps_goal:
                 if room is not None and not room(algo.kstate):  # type: ignore[attr-defined]
                     algo.grow()  # type: ignore[attr-defined]
                     step_one = algo.single_stepper()  # type: ignore[attr-defined]
@@ -768,8 +771,9 @@ class TabularAgent:
                 run_steps += 1
                 ret += rew
                 length += 1
-                ss = s[0] = s2
+                ss = s2
                 if te or tr:
+                    s[0] = ss
                     rows = np.array(
                         [
                             [
@@ -784,7 +788,8 @@ class TabularAgent:
                         dtype=float,
                     )
                     self.log.append(rows)
-                    self.episodes[0] += 1
+                    episodes += 1
+                    self.episodes[0] = episodes
                     ret, length = 0.0, 0
                     if has_end:
                         self.steps, self.run_steps[0] = steps, run_steps
@@ -800,7 +805,7 @@ class TabularAgent:
                             break
                         step_one = algo.single_stepper()  # type: ignore[attr-defined]
         finally:
-            batch.s[0] = s[0]
+            s[0] = batch.s[0] = ss
             self.steps, self.run_steps[0] = steps, run_steps
             self.ep_return[0], self.ep_length[0] = ret, length
             self._s, self._a = s.copy(), np.array([aa], dtype=np.int64)
