@@ -20,7 +20,7 @@ Implementation details that matter:
   ``beta`` follow numpy's algorithms, so the testbed's draws are the numbers
   ``Generator.standard_normal`` gives. The chunk kernels (``run_*``) take the generators as ``uint64[6]`` copies of
   their PCG64 states instead (:func:`with_pcg_state`) and draw with the tabular
-  engine's inline re-implementations of ``Generator.random()`` and
+  engine's inline re-implementations (:mod:`tdlab.rng`) of ``Generator.random()`` and
   ``standard_normal()`` (NumPy's ziggurat): the same numbers, without numba's
   call through the bit generator per draw.
 * Loops run step-major (every run's step ``t`` before any run's step
@@ -57,8 +57,8 @@ import numpy as np
 from numba import njit, types
 from numba.extending import overload
 
+from tdlab import rng as pcg
 from tdlab.errors import call_kernel
-from tdlab.tabular import kernels as pcg
 
 # numba caches overload implementations too (its typing stubs do not list the option).
 _CACHED: Any = {"cache": True}
@@ -67,7 +67,7 @@ _CACHED: Any = {"cache": True}
 def with_pcg_state(kernel: Any, *args: Any) -> Any:
     """``call(kernel, *args)`` with every Generator in ``args`` replaced by its PCG64 state array.
 
-    The kernel draws from the copies (:func:`tdlab.tabular.kernels.random` and ``normal``: the
+    The kernel draws from the copies (:func:`tdlab.rng.random` and ``normal``: the
     same numbers, without numba's call through the bit generator per draw);
     the advanced states go back into the Generators, which stay the whole RNG
     state of a checkpoint.

@@ -1,9 +1,9 @@
 """Tabular learning: Monte Carlo, TD, SARSA, Q-learning and friends, batched over runs."""
 
-from tdlab.tabular import _numba_cache
+from tdlab import numba_cache
 
-# Before any kernel of the package is defined: stamp their disk cache with the whole package.
-_numba_cache.install()
+# Before any kernel of the package is defined: stamp their disk cache (see tdlab.numba_cache).
+numba_cache.install()
 
 from tdlab.episodes import EpisodeLog  # noqa: E402
 from tdlab.tabular.core import (  # noqa: E402

@@ -1,14 +1,13 @@
-"""numba's disk cache for the tabular and bandit kernels, keyed by the source of both packages.
+"""numba's disk cache for the tabular and bandit kernels, keyed by their source and the RNG's.
 
 numba stamps a cached kernel with the source of the file that defines it,
 and nothing else. The tabular engine (:func:`tdlab.tabular.kernels.model_chunk`)
 compiles each algorithm's hooks, defined in that algorithm's module, into
 itself; an edit to ``traces.py`` alone would leave the cached engine for
 SARSA(lambda) stale and in use. The locators installed here stamp every
-kernel of ``tdlab/tabular`` and ``tdlab/bandits`` (whose chunk kernels inline
-the tabular PCG64) with the source of all of ``tdlab/tabular/*.py`` and
-``tdlab/bandits/*.py`` instead, so any edit there recompiles them, and nothing
-else changes: the
+kernel of ``tdlab/tabular``, ``tdlab/bandits`` and ``tdlab/rng.py`` (whose
+draws both inline) with the source of all of them instead, so any edit there
+recompiles them, and nothing else changes: the
 cache lives where numba would put it (``NUMBA_CACHE_DIR``, the package's
 ``__pycache__``, or the user-wide cache).
 
@@ -23,10 +22,9 @@ import hashlib
 import os
 from typing import Any
 
-_DIRS = tuple(
-    os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), d)
-    for d in ("tabular", "bandits")
-)
+_HERE = os.path.dirname(os.path.abspath(__file__))
+_DIRS = tuple(os.path.join(_HERE, d) for d in ("tabular", "bandits"))
+_FILES = (os.path.join(_HERE, "rng.py"),)
 _stamp: str | None = None
 
 
@@ -34,17 +32,19 @@ def _package_stamp() -> str:
     global _stamp
     if _stamp is None:
         h = hashlib.sha256()
-        for d in _DIRS:
-            for name in sorted(os.listdir(d)):
-                if name.endswith(".py"):
-                    with open(os.path.join(d, name), "rb") as f:
-                        h.update(name.encode() + b"\0" + f.read())
+        paths = [
+            os.path.join(d, n) for d in _DIRS for n in sorted(os.listdir(d)) if n.endswith(".py")
+        ]
+        for path in [*paths, *_FILES]:
+            with open(path, "rb") as f:
+                h.update(os.path.basename(path).encode() + b"\0" + f.read())
         _stamp = h.hexdigest()
     return _stamp
 
 
 def _ours(py_file: str) -> bool:
-    return os.path.dirname(os.path.abspath(py_file)) in _DIRS
+    path = os.path.abspath(py_file)
+    return os.path.dirname(path) in _DIRS or path in _FILES
 
 
 def install() -> None:
@@ -78,5 +78,5 @@ def _stamped(base: Any) -> Any:
                 return None
             return super().from_function(py_func, py_file)
 
-    Stamped.__name__ = Stamped.__qualname__ = f"TdlabTabular{base.__name__}"
+    Stamped.__name__ = Stamped.__qualname__ = f"TdlabStamped{base.__name__}"
     return Stamped
