@@ -415,50 +415,47 @@ def model_chunk(
     idx = np.empty(R, dtype=np.int64)
     starts = np.empty(R, dtype=np.int64)
     taken, n_rows = 0, 0
+    # Few passes over the runs per step (each costs more than its work): the draws
+    # keep their order (every run's env uniform, then the reward noise; the agent's).
     while taken < step_limit and n_rows + R <= rows.shape[0]:
         any_active = False
+        step = steps0 + taken
         for i in range(R):
             active[i] = target_eps < 0 or episodes[i] < target_eps
             any_active = any_active or active[i]
+            c = float(episodes[i]) if per_episode else float(step)
+            alpha[i] = schedule_value(sched, 0, c)
+            eps[i] = schedule_value(sched, 4, c)
         if not any_active:
             break
         if not algo_room(algo):
             err[0] = 2
             return taken, n_rows
-        step = steps0 + taken
-        for i in range(R):
-            c = float(episodes[i]) if per_episode else float(step)
-            alpha[i] = schedule_value(sched, 0, c)
-            eps[i] = schedule_value(sched, 4, c)
         # -- the env: one uniform per active run, then the reward noise
         for i in range(R):
-            rew[i] = 0.0
-            term[i] = False
-            trunc[i] = False
-            s2[i] = s[i]
             if not active[i]:
+                rew[i], term[i], trunc[i], s2[i] = 0.0, False, False, s[i]
                 continue
             if m.row_empty[a[i] * m.terminal.size + s[i]]:
                 err[0], err[1], err[2] = 1, s[i], a[i]
                 return taken, n_rows
             s2[i], rew[i] = _sample_successor(m, s[i], a[i], random(env_rng))
+            t[i] += 1
+            term[i] = m.terminal[s2[i]]
+            trunc[i] = not term[i] and m.max_steps > 0 and t[i] >= m.max_steps
         if m.reward_std.size:
             for i in range(R):
                 if active[i]:
                     rew[i] += m.reward_std[a[i], s[i]] * normal(env_rng)
-        for i in range(R):
-            if active[i]:
-                t[i] += 1
-                term[i] = m.terminal[s2[i]]
-                trunc[i] = not term[i] and m.max_steps > 0 and t[i] >= m.max_steps
         # -- the learner
         algo_step(algo, s, a, rew, s2, term, trunc, active, alpha, eps, gamma, agent_rng, a2)
         taken += 1
         n_done = 0
         for i in range(R):
+            s[i] = s2[i]
             if not active[i]:
-                a2[i] = a[i]
                 continue
+            a[i] = a2[i]
             run_steps[i] += 1
             ep_return[i] += rew[i]
             ep_length[i] += 1
@@ -474,9 +471,6 @@ def model_chunk(
                 ep_length[i] = 0
                 idx[n_done] = i
                 n_done += 1
-        for i in range(R):
-            s[i] = s2[i]
-            a[i] = a2[i]
         if n_done:
             done = idx[:n_done]
             for j in range(n_done):
