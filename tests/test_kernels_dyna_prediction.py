@@ -22,6 +22,7 @@ import copy
 import gymnasium as gym
 import numpy as np
 import pytest
+from engine_checks import assert_same_agents
 
 import tdlab
 from tdlab.explore import epsilon_greedy, sample_categorical
@@ -75,16 +76,6 @@ def short_walk():
 
 def short_grid():
     return gym.make("tdlab/GridWorld-v0", max_episode_steps=10)
-
-
-def assert_same_agents(a, b) -> None:
-    ta, tb = a.algo.tables(), b.algo.tables()
-    assert ta.keys() == tb.keys()
-    for key in ta:
-        assert np.array_equal(ta[key], tb[key]), key
-    assert np.array_equal(a.log.array()[:, :5], b.log.array()[:, :5])
-    assert a.steps == b.steps and np.array_equal(a.episodes, b.episodes)
-    assert a.rng.bit_generator.state == b.rng.bit_generator.state
 
 
 # ---------------------------------------------------------------------- model chunks vs the Python loop

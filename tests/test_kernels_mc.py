@@ -26,6 +26,7 @@ import copy
 import gymnasium as gym
 import numpy as np
 import pytest
+from engine_checks import assert_same_agents
 
 import tdlab
 from tdlab.errors import ConfigError
@@ -95,16 +96,6 @@ def short_walk():
 
 def short_grid():
     return gym.make("tdlab/GridWorld-v0", max_episode_steps=12)
-
-
-def assert_same_agents(a, b) -> None:
-    ta, tb = a.algo.tables(), b.algo.tables()
-    assert ta.keys() == tb.keys()
-    for key in ta:
-        assert np.array_equal(ta[key], tb[key]), key
-    assert np.array_equal(a.log.array()[:, :5], b.log.array()[:, :5])
-    assert a.steps == b.steps and np.array_equal(a.episodes, b.episodes)
-    assert a.rng.bit_generator.state == b.rng.bit_generator.state
 
 
 def prediction(key: str) -> bool:

@@ -21,6 +21,7 @@ import copy
 import gymnasium as gym
 import numpy as np
 import pytest
+from engine_checks import assert_same_agents
 
 import tdlab
 from tdlab.errors import ConfigError
@@ -72,16 +73,6 @@ ENVS = [
     (short_grid, {"alpha": 0.3, "epsilon": 0.3}),
 ]
 ENV_IDS = ["frozen-lake", "grid-step-schedule", "dense-model", "time-limit"]
-
-
-def assert_same_agents(a, b):
-    ta, tb = a.algo.tables(), b.algo.tables()
-    assert ta.keys() == tb.keys()
-    for key in ta:
-        assert np.array_equal(ta[key], tb[key]), key
-    assert np.array_equal(a.log.array()[:, :5], b.log.array()[:, :5])
-    assert a.steps == b.steps
-    assert a.rng.bit_generator.state == b.rng.bit_generator.state
 
 
 # ---------------------------------------------------------------------- the engine's paths agree
