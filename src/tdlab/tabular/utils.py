@@ -7,9 +7,9 @@ Inspection:
 * :func:`format_q_table`: a Q table as text, drawn on the grid for grid worlds;
 * :func:`rms_error`: root-mean-square error of value estimates, per run.
 
-Shared by the learners (one place, so every algorithm reads its schedules and
-initializes its tables the same way): :func:`schedule_now`, :func:`new_q_table`,
-:func:`new_v_table`; the hyperparameter checks are :mod:`tdlab.validate`'s.
+The learners' shared pieces (schedules, table set-up) are
+:class:`tdlab.tabular.engine.KernelAlgorithm`'s; the hyperparameter checks are
+:mod:`tdlab.validate`'s.
 
 >>> Q = np.array([[0.0, 1.0], [2.0, 2.0]])
 >>> greedy_policy_from_q(Q).tolist()
@@ -165,29 +165,3 @@ def _model_or_none(env: Any) -> Any:
         return from_env(env)
     except (MDPError, TypeError, AttributeError):
         return None
-
-
-# ---------------------------------------------------------------------- for the learners
-def schedule_now(schedule: Any, agent: Any, unit: str) -> np.ndarray:
-    """The value of ``schedule`` for every run now, shape ``(R,)`` (``unit``: episode or step)."""
-    from tdlab.explore import Constant
-
-    if isinstance(schedule, Constant):  # no counters needed (this runs every step)
-        return np.full(agent.runs, schedule.value)
-    return np.asarray(schedule(agent.counter(unit)), dtype=float)
-
-
-def new_q_table(agent: Any, q_init: float) -> np.ndarray:
-    """``Q`` of shape ``(R, S, A)`` filled with ``q_init``, zero at known terminal states."""
-    Q = np.full((agent.runs, agent.num_states, agent.num_actions), float(q_init))
-    if agent.mdp is not None:
-        Q[:, agent.mdp.terminal, :] = 0.0
-    return Q
-
-
-def new_v_table(agent: Any, v_init: float) -> np.ndarray:
-    """``V`` of shape ``(R, S)`` filled with ``v_init``, zero at known terminal states."""
-    V = np.full((agent.runs, agent.num_states), float(v_init))
-    if agent.mdp is not None:
-        V[:, agent.mdp.terminal] = 0.0
-    return V
