@@ -1,4 +1,4 @@
-"""The compiled tabular engine's chunk boundaries: pauses and per-chunk callbacks."""
+"""The compiled tabular engine: chunk boundaries, pauses, per-chunk callbacks and the epsilon-greedy draws."""
 
 from __future__ import annotations
 
@@ -86,3 +86,35 @@ def test_a_kernel_that_cannot_compile_is_one_sentence():
         call_kernel(kernels.schedule_values, "p", 0, np.zeros(2), np.zeros(2), family="tabular")
     assert "\n" not in str(e.value) and "str" in str(e.value)
     assert isinstance(e.value, TdlabError)
+
+
+def test_epsilon_greedy_draws_two_numbers_and_picks_uniformly_among_ties():
+    # The compiled decision equals its Python transcription draw for draw, and
+    # its frequencies are those of epsilon-greedy with ties shared.
+    from engine_checks import epsilon_greedy_draws
+
+    from tdlab.tabular import kernels
+
+    rows = np.array([[0.0, 0.0, 0.0, 0.0], [1.0, 3.0, 3.0, -1.0], [2.0, 0.5, 2.0, 2.0]])
+    Q = rows[None].copy()  # (1, 3, 4)
+    eps = 0.3
+    states = np.random.default_rng(3).integers(0, 3, size=60_000)
+    runs = np.zeros(1, dtype=np.int64)
+    gen_a, gen_b = np.random.default_rng(11), np.random.default_rng(11)
+    st = kernels.rng_state(gen_a)
+    out, picks = np.zeros(1, dtype=np.int64), np.zeros((3, 4))
+    for k, x in enumerate(states):
+        kernels.select_epsilon_greedy(Q, Q, False, runs, states[k : k + 1], np.full(1, eps), st, out)
+        if k < 2_000:
+            assert out[0] == epsilon_greedy_draws(rows[x], eps, gen_b)
+        picks[x, out[0]] += 1
+    kernels.set_rng_state(gen_a, st)
+    for _ in range(2_000, states.size):
+        gen_b.bit_generator.random_raw(2)
+    assert gen_a.bit_generator.state == gen_b.bit_generator.state  # exactly two draws each
+    for x, row in enumerate(rows):
+        best = row == row.max()
+        want = eps / 4 + (1 - eps) * best / best.sum()
+        n = picks[x].sum()
+        # 5 standard errors of a binomial proportion
+        assert np.all(np.abs(picks[x] / n - want) < 5 * np.sqrt(want * (1 - want) / n) + 1e-12)

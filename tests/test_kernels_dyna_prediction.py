@@ -22,10 +22,10 @@ import copy
 import gymnasium as gym
 import numpy as np
 import pytest
-from engine_checks import assert_same_agents
+from engine_checks import assert_same_agents, epsilon_greedy_draws
 
 import tdlab
-from tdlab.explore import epsilon_greedy, sample_categorical
+from tdlab.explore import sample_categorical
 from tdlab.tabular import kernels
 from tdlab.tabular.prediction import policy_cdf, sample_action
 
@@ -165,8 +165,8 @@ def book_dyna_q(agent, n: int):
     """S&B 8.2's tabular Dyna-Q over the agent's arrays, drawing from ``agent.rng``.
 
     Returns ``(start, step)`` hooks for the generic loop. Draw order: per active
-    run in run order, ``n`` pairs (observed state, then action taken there);
-    then the epsilon-greedy next actions of every run.
+    run in run order, ``n`` pairs (observed state, then action taken there),
+    then its epsilon-greedy next action (:func:`epsilon_greedy_draws`).
     """
     algo = agent.algo
     g = agent.gamma
@@ -180,10 +180,14 @@ def book_dyna_q(agent, n: int):
         Q[i, x, b] += alpha * (r + g * live * Q[i, x2].max() - Q[i, x, b])
 
     def start(idx, s):
-        return epsilon_greedy(Q[idx, s], algo.current_epsilon()[idx], agent.rng)
+        eps = algo.current_epsilon()
+        return np.array(
+            [epsilon_greedy_draws(Q[i, x], eps[i], agent.rng) for i, x in zip(idx, s)], dtype=int
+        )
 
     def step(s, a, r, s2, term, trunc, active):
-        alpha = algo.current_alpha()
+        alpha, eps = algo.current_alpha(), algo.current_epsilon()
+        a2 = np.array(a, dtype=int)
         for i in range(R):
             if not active[i]:
                 continue
@@ -198,7 +202,8 @@ def book_dyna_q(agent, n: int):
                 x = states[i][agent.rng.integers(0, len(states[i]))]
                 b = actions[i][x][agent.rng.integers(0, len(actions[i][x]))]
                 update(i, x, b, *model[i][x, b], alpha[i])
-        return epsilon_greedy(Q[np.arange(R), s2], algo.current_epsilon(), agent.rng)
+            a2[i] = epsilon_greedy_draws(Q[i, s2[i]], eps[i], agent.rng)
+        return a2
 
     return start, step
 

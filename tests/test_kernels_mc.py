@@ -148,8 +148,8 @@ def test_buffers_double_when_episodes_outgrow_them(batched, runs):
     kw = {"behaviour": "uniform", "batched": batched}
     a = tdlab.make_agent("off-policy-mc", env, runs=runs, seed=1, **kw)
     b = tdlab.make_agent("off-policy-mc", env, runs=runs, seed=1, **kw)
-    a.learn(episodes=15)
-    b._learn_python(None, 15, None)
+    a.learn(episodes=40)
+    b._learn_python(None, 40, None)
     b._sync_rng()
     assert a.log.array()[:, 4].max() > 64
     assert a.algo.buf.capacity >= 128 and a.algo.kstate.ep_i.shape[2] == a.algo.buf.capacity

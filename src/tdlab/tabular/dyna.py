@@ -22,9 +22,9 @@ Implementation details that matter:
 * the draw order of one step, all from the agent's RNG: for each active run in
   run order, its ``planning_steps`` samples (``integers(n_states)`` for the
   state, then ``integers(n_actions[S])`` for the action, each followed by its
-  update); then the epsilon-greedy next actions of all runs
-  (:func:`tdlab.tabular.kernels.select_epsilon_greedy`). A count of one draws
-  nothing (NumPy's ``integers(0, 1)`` does not either);
+  update), then its epsilon-greedy next action
+  (:func:`tdlab.tabular.kernels.epsilon_greedy_one`, two draws). A count of
+  one draws nothing (NumPy's ``integers(0, 1)`` does not either);
 * a truncated transition (a TimeLimit) is stored as non-terminal, so planning
   bootstraps from it as direct RL does;
 * ``planning_steps = 0`` is Q-learning exactly (the same actions and tables as
@@ -79,8 +79,6 @@ class DynaKernelState(NamedTuple):
     n_states: np.ndarray  # (R,) int64: length of that list
     actions_seen: np.ndarray  # (R, S, A) int64: per state, the actions taken in order
     n_actions: np.ndarray  # (R, S) int64
-    runs: np.ndarray  # arange(R)
-    greedy: np.ndarray  # scratch (R,)
 
 
 @njit(cache=True)
@@ -99,47 +97,43 @@ def _q_update(Q, i, x, b, r, x2, live, alpha, gamma):  # type: ignore[no-untyped
 @njit(cache=True)
 def _start(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
     Q = algo.Q
-    kernels.select_epsilon_greedy(Q, Q, False, idx, states, eps, st, algo.greedy, out)
+    kernels.select_epsilon_greedy(Q, Q, False, idx, states, eps, st, out)
 
 
-@njit(cache=True)
-def _step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
+@njit(cache=True, inline="always")
+def _step(algo, i, x, b, r, x2, term, trunc, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
     Q = algo.Q
-    for i in range(s.size):
-        if not active[i]:
-            continue
-        x, b = s[i], a[i]
-        live = 0.0 if term[i] else 1.0
-        # (d) direct RL
-        _q_update(Q, i, x, b, r[i], s2[i], live, alpha[i], gamma)
-        # (e) model learning: first visits join the lists planning samples from
-        if algo.n_actions[i, x] == 0:
-            algo.states_seen[i, algo.n_states[i]] = x
-            algo.n_states[i] += 1
-        if not algo.seen[i, x, b]:
-            algo.actions_seen[i, x, algo.n_actions[i, x]] = b
-            algo.n_actions[i, x] += 1
-            algo.seen[i, x, b] = True
-        algo.model_next[i, x, b] = s2[i]
-        algo.model_reward[i, x, b] = r[i]
-        algo.model_live[i, x, b] = live
-        # (f) planning: uniform over observed states, then over the actions taken there
-        for _ in range(algo.planning_steps):
-            # (kernels.integers types as float64 in numba: its two returns unify so)
-            ps = algo.states_seen[i, np.int64(kernels.integers(st, algo.n_states[i]))]
-            pa = algo.actions_seen[i, ps, np.int64(kernels.integers(st, algo.n_actions[i, ps]))]
-            _q_update(
-                Q,
-                i,
-                ps,
-                pa,
-                algo.model_reward[i, ps, pa],
-                algo.model_next[i, ps, pa],
-                algo.model_live[i, ps, pa],
-                alpha[i],
-                gamma,
-            )
-    kernels.select_epsilon_greedy(Q, Q, False, algo.runs, s2, eps, st, algo.greedy, a2)
+    live = 0.0 if term else 1.0
+    # (d) direct RL
+    _q_update(Q, i, x, b, r, x2, live, alpha, gamma)
+    # (e) model learning: first visits join the lists planning samples from
+    if algo.n_actions[i, x] == 0:
+        algo.states_seen[i, algo.n_states[i]] = x
+        algo.n_states[i] += 1
+    if not algo.seen[i, x, b]:
+        algo.actions_seen[i, x, algo.n_actions[i, x]] = b
+        algo.n_actions[i, x] += 1
+        algo.seen[i, x, b] = True
+    algo.model_next[i, x, b] = x2
+    algo.model_reward[i, x, b] = r
+    algo.model_live[i, x, b] = live
+    # (f) planning: uniform over observed states, then over the actions taken there
+    for _ in range(algo.planning_steps):
+        # (kernels.integers types as float64 in numba: its two returns unify so)
+        ps = algo.states_seen[i, np.int64(kernels.integers(st, algo.n_states[i]))]
+        pa = algo.actions_seen[i, ps, np.int64(kernels.integers(st, algo.n_actions[i, ps]))]
+        _q_update(
+            Q,
+            i,
+            ps,
+            pa,
+            algo.model_reward[i, ps, pa],
+            algo.model_next[i, ps, pa],
+            algo.model_live[i, ps, pa],
+            alpha,
+            gamma,
+        )
+    return kernels.epsilon_greedy_one(Q, Q, False, i, x2, eps, st)
 
 
 DynaKernelState.start_kernel = _start  # type: ignore[attr-defined]
@@ -185,8 +179,6 @@ class DynaQ(KernelAlgorithm):
             self.n_states,
             self.actions_seen,
             self.n_actions,
-            self.runs,
-            np.zeros(self.runs.size, dtype=np.int64),
         )
 
     # -- tables ------------------------------------------------------------------

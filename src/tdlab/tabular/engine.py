@@ -74,9 +74,6 @@ class KernelAlgorithm:
         self._constants: dict[int, np.ndarray] = {}
         self._out = np.zeros(agent.runs, dtype=np.int64)
         self._starts = np.zeros(agent.runs, dtype=np.int64)
-        self._iw = np.zeros((4, 1), dtype=np.int64)
-        self._fw = np.zeros((3, 1))
-        self._bw = np.zeros((3, 1), dtype=bool)
         self.allocate(agent)
         self.kstate = self.make_state()
 
@@ -211,9 +208,6 @@ class KernelAlgorithm:
                 float(self.current_epsilon()[0]),
                 self.gamma,
                 self.agent.kernel_rng,
-                self._iw,
-                self._fw,
-                self._bw,
             )
         )
 
@@ -232,16 +226,13 @@ class KernelAlgorithm:
         algo, g = self.kstate, self.gamma
         alpha, eps = float(self.alpha.value), float(self.epsilon.value)
         st = self.agent.kernel_rng
-        iw, fw, bw = self._iw, self._fw, self._bw
-        sig = tuple(
-            typeof(x) for x in (algo, 0, 0, 0.0, 0, False, False, alpha, eps, g, st, iw, fw, bw)
-        )
+        sig = tuple(typeof(x) for x in (algo, 0, 0, 0.0, 0, False, False, alpha, eps, g, st))
         if sig not in kernels.step_one.overloads:
             _call(kernels.step_one.compile, sig)  # compiles (or loads from the cache); runs nothing
         entry = kernels.step_one.overloads[sig].entry_point  # type: ignore[attr-defined]
 
         def stepper(s: int, a: int, r: float, s2: int, terminated: bool, truncated: bool) -> int:
-            return entry(algo, s, a, r, s2, terminated, truncated, alpha, eps, g, st, iw, fw, bw)  # type: ignore[no-any-return]
+            return entry(algo, s, a, r, s2, terminated, truncated, alpha, eps, g, st)  # type: ignore[no-any-return]
 
         return stepper
 

@@ -31,6 +31,10 @@ from numba import njit
 from numba.extending import overload
 
 from tdlab.rng import (  # noqa: F401  (re-exported: the algorithms' kernels draw through here)
+    _M32,
+    _TWO53,
+    _U11,
+    _U32,
     integers,
     next_uint64,
     normal,
@@ -75,6 +79,55 @@ def schedule_values(p: np.ndarray, off: int, counts: np.ndarray, out: np.ndarray
 
 
 # ---------------------------------------------------------------------- action selection
+# Every epsilon-greedy decision draws the same two 64-bit numbers whatever it
+# decides: ``u``, a double in [0, 1) as ``Generator.random()`` makes it from the
+# first, is compared with epsilon; the second, ``v``, picks either the random
+# action or the greedy action among ties (only one of the two is ever used), by
+# multiply-shift (Lemire 2019) on all 64 bits, whose bias (under n / 2**64) is
+# below the resolution of a double. A fixed count keeps the draws independent
+# of the table, and the code has no branch on the data beyond the final select:
+# draws on demand (a tie-break only on ties) and a rejection loop both cost
+# more than the whole rest of a step (mispredictions; numba's reference
+# counting around a call in a conditional block).
+@njit(cache=True, inline="always")
+def below(v: Any, n: int) -> int:
+    """``floor(v * n / 2**64)``: an integer in [0, n) from the 64-bit draw ``v`` (``0 < n < 2**32``)."""
+    nn = np.uint64(n)
+    lo = (v & _M32) * nn
+    return np.int64(((v >> _U32) * nn + (lo >> _U32)) >> _U32)
+
+
+@njit(cache=True, inline="always")
+def greedy_pick(Q: np.ndarray, Q2: np.ndarray, both: bool, i: int, x: int, v: Any) -> int:
+    """An action of ``argmax_b Q[i, x, b]`` (of ``Q + Q2`` when ``both``), ties uniform from ``v``."""
+    A = Q.shape[2]
+    best = -np.inf
+    for b in range(A):
+        best = max(best, Q[i, x, b] + Q2[i, x, b] if both else Q[i, x, b])
+    ties = 0
+    for b in range(A):
+        ties += np.int64((Q[i, x, b] + Q2[i, x, b] if both else Q[i, x, b]) == best)
+    k = below(v, ties)
+    pick = 0
+    for b in range(A):  # the k-th tied action, branch-free
+        hit = np.int64((Q[i, x, b] + Q2[i, x, b] if both else Q[i, x, b]) == best)
+        pick = b if (hit == 1) & (k == 0) else pick
+        k -= hit
+    return pick
+
+
+@njit(cache=True, inline="always")
+def epsilon_greedy_one(
+    Q: np.ndarray, Q2: np.ndarray, both: bool, i: int, x: int, eps: float, st: np.ndarray
+) -> int:
+    """Run ``i``'s epsilon-greedy action in state ``x`` (on ``Q + Q2`` when ``both``): two draws."""
+    u = float(next_uint64(st) >> _U11) * _TWO53
+    v = next_uint64(st)
+    explore = below(v, Q.shape[2])
+    greedy = greedy_pick(Q, Q2, both, i, x, v)
+    return explore if u < eps else greedy
+
+
 @njit(cache=True)
 def select_epsilon_greedy(
     Q: np.ndarray,
@@ -84,48 +137,12 @@ def select_epsilon_greedy(
     states: np.ndarray,
     eps: np.ndarray,
     st: np.ndarray,
-    greedy: np.ndarray,
     out: np.ndarray,
 ) -> None:
-    """Epsilon-greedy actions of ``runs`` in ``states`` into ``out[runs]``, ties at random.
-
-    The draws are those of :func:`tdlab.explore.epsilon_greedy` on the rows
-    ``Q[runs, states]`` (``Q + Q2`` when ``both``): ``len(runs) * A`` tie-breaking
-    uniforms, then one uniform per run against ``eps[run]``, then one random action per run.
-    ``greedy`` is scratch space of shape ``(R,)``.
-    """
-    A = Q.shape[2]
-    for i in range(runs.size):
-        r, x = runs[i], states[i]
-        pick, key = 0, -1.0
-        if both:  # Double Q behaves on Q1 + Q2
-            best = -np.inf
-            for b in range(A):
-                best = max(best, Q[r, x, b] + Q2[r, x, b])
-            for b in range(A):
-                u = random(st)
-                take = (Q[r, x, b] + Q2[r, x, b] == best) & (u > key)
-                pick = b if take else pick
-                key = u if take else key
-        else:
-            best = -np.inf
-            for b in range(A):
-                best = max(best, Q[r, x, b])
-            for b in range(A):
-                u = random(st)
-                # Branch-free on purpose: ties make this comparison a coin flip, and
-                # mispredicted branches here cost more than the whole update.
-                take = (Q[r, x, b] == best) & (u > key)
-                pick = b if take else pick
-                key = u if take else key
-        greedy[r] = pick
-    for i in range(runs.size):
-        r = runs[i]
-        out[r] = -1 if random(st) < eps[r] else greedy[r]
-    for i in range(runs.size):
-        r = runs[i]
-        x = integers(st, A)
-        out[r] = x if out[r] == -1 else out[r]
+    """:func:`epsilon_greedy_one` for ``runs`` in ``states`` into ``out[runs]``, in run order."""
+    for j in range(runs.size):
+        r = runs[j]
+        out[r] = epsilon_greedy_one(Q, Q2, both, r, states[j], eps[r], st)
 
 
 # ---------------------------------------------------------------------- the algorithm hooks
@@ -134,9 +151,10 @@ def select_epsilon_greedy(
 #
 #   start_kernel(algo, idx, states, eps, st, out)           required
 #       first actions of runs idx (in states, one per idx) into out[idx[j]]
-#   step_kernel(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2)
-#       required: learn from one transition of every run (only where active);
-#       the next actions of all runs into a2
+#   step_kernel(algo, i, s, a, r, s2, term, trunc, alpha, eps, gamma, st) -> int
+#       required: run i learns from its transition (s, a, r, s2) (scalars) and
+#       returns its next action; the engine calls it run by run, in run order,
+#       for the runs that are active
 #   end_kernel(algo, idx, alpha, eps, gamma, st)            optional
 #       the episodes of runs idx just ended (Monte Carlo updates, trace resets)
 #   start_state_kernel(algo, idx, st, out) -> bool          optional
@@ -145,9 +163,17 @@ def select_epsilon_greedy(
 #       False when a run's buffers cannot take another step (the engine returns
 #       with err[0] = 2 and Python grows them)
 #
-# alpha and eps are per run (R,), from the algorithm's schedules; st is the
-# agent's kernel RNG. The hooks below are resolved at compile time from the
-# state's class (numba overloads), so each algorithm compiles its own engine and
+# In the batch hooks alpha and eps are per run (R,), in step_kernel the run's
+# own values; all come from the algorithm's schedules. st is the agent's kernel
+# RNG.  A step hook that touches only its own run lets the engine do all of a
+# run's step in one pass (sample, learn, act, bookkeeping).
+#
+# In hooks numba inlines, bind the state's arrays one per statement: with
+# numba 0.68.1, writes through arrays bound by a tuple unpacking
+# (``ep_i, length = algo.ep_i, algo.length``) in an inlined function that
+# returns a value are silently lost (the book-transcription tests catch it).
+#
+# The hooks below are resolved at compile time from the state's class (numba overloads), so each algorithm compiles its own engine and
 # numba caches it on disk like any kernel. Class names of kernel states must be
 # unique: numba's cache keys on them.
 def algo_start(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
@@ -155,8 +181,8 @@ def algo_start(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
     raise TypeError("algo_start is called from compiled code only")
 
 
-def algo_step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
-    """One learning step of every run (compiled code only)."""
+def algo_step(algo, i, s, a, r, s2, term, trunc, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
+    """One learning step of run ``i``; its next action (compiled code only)."""
     raise TypeError("algo_step is called from compiled code only")
 
 
@@ -197,11 +223,11 @@ def _ov_start(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
 
 
 @overload(algo_step, jit_options=_CACHED, inline="always")
-def _ov_step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
+def _ov_step(algo, i, s, a, r, s2, term, trunc, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
     fn = _hook(algo, "step_kernel", True)
 
-    def impl(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
-        fn(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2)
+    def impl(algo, i, s, a, r, s2, term, trunc, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
+        return fn(algo, i, s, a, r, s2, term, trunc, alpha, eps, gamma, st)
 
     return impl
 
@@ -263,8 +289,12 @@ def start_runs(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
 
 @njit(cache=True)
 def step_runs(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
-    """:data:`algo_step` from Python (one call per step of all runs)."""
-    algo_step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2)
+    """:data:`algo_step` from Python: every active run in run order, next actions into ``a2``."""
+    for i in range(s.size):
+        if active[i]:
+            a2[i] = algo_step(
+                algo, i, s[i], a[i], r[i], s2[i], term[i], trunc[i], alpha[i], eps[i], gamma, st
+            )
 
 
 @njit(cache=True)
@@ -280,19 +310,13 @@ def start_states_of(algo, idx, st, out):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True)
-def step_one(algo, s, a, r, s2, term, trunc, alpha, eps, gamma, st, iw, fw, bw):  # type: ignore[no-untyped-def]
-    """:func:`step_runs` for a single run, from and to scalars; returns the next action.
+def step_one(algo, s, a, r, s2, term, trunc, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
+    """:data:`algo_step` of a single run, from and to scalars; returns the next action.
 
     One run stepping a Gymnasium env calls this once per step, and a call with
-    a dozen scalars costs a fraction of one with a dozen arrays. ``iw`` (int64,
-    ``(4, 1)``), ``fw`` (float64, ``(3, 1)``) and ``bw`` (bool, ``(3, 1)``) are
-    scratch space.
+    a dozen scalars costs a fraction of one with a dozen arrays.
     """
-    iw[0, 0], iw[1, 0], iw[2, 0] = s, a, s2
-    fw[0, 0], fw[1, 0], fw[2, 0] = r, alpha, eps
-    bw[0, 0], bw[1, 0], bw[2, 0] = term, trunc, True
-    algo_step(algo, iw[0], iw[1], fw[0], iw[2], bw[0], bw[1], bw[2], fw[1], fw[2], gamma, st, iw[3])
-    return int(iw[3, 0])
+    return algo_step(algo, 0, s, a, r, s2, term, trunc, alpha, eps, gamma, st)
 
 
 # ---------------------------------------------------------------------- the model engine
@@ -383,16 +407,20 @@ def model_chunk(
     """Advance all runs of a tabular algorithm on a model by up to ``step_limit`` steps.
 
     One step is what :meth:`tdlab.tabular.core.TabularAgent.learn` does per
-    loop: every active run samples ``(S', R)`` (uniforms from ``env_rng``, run
-    order, then the reward noise), the algorithm learns and picks the next
-    actions (:data:`algo_step`, drawing from ``agent_rng``), finished episodes
-    are written to ``rows`` (``run, episode, run_step, return, length``), the
-    algorithm hears of them (:data:`algo_end`), and their runs restart in start
-    states (the algorithm's, or the start distribution's from ``env_rng``) with
-    fresh first actions (:data:`algo_start`). Runs with ``episodes >=
-    target_eps`` (when ``target_eps >= 0``) wait at the start of their next
-    episode. ``sched`` holds the alpha (0..3) and epsilon (4..7) schedules,
-    counted in episodes or steps (``per_episode``).
+    loop, done in one pass over the runs: each active run, in run order,
+    samples ``(S', R)`` (one uniform from ``env_rng``), learns and picks its
+    next action (:data:`algo_step`, drawing from ``agent_rng``) and keeps its
+    episode's books; finished episodes are written to ``rows`` (``run,
+    episode, run_step, return, length``). Then the algorithm hears of them
+    (:data:`algo_end`), and their runs restart in start states (the
+    algorithm's, or the start distribution's from ``env_rng``) with fresh first
+    actions (:data:`algo_start`). Each stream sees its draws in the order the
+    generic loop makes them, because the env and the agent draw from separate
+    streams; with Gaussian reward noise the env's draws keep the numpy
+    sampler's order (every uniform, then every noise) in a pass of their own.
+    Runs with ``episodes >= target_eps`` (when ``target_eps >= 0``) wait at the
+    start of their next episode. ``sched`` holds the alpha (0..3) and epsilon
+    (4..7) schedules, counted in episodes or steps (``per_episode``).
 
     The chunk ends after ``step_limit`` steps, when no run is active, when
     ``episode_limit`` episodes finished in it, or when ``rows`` could not hold
@@ -403,63 +431,70 @@ def model_chunk(
         action in ``err[1:3]``) when a row of P to sample from was empty;
         ``err[0] = 2`` when the algorithm's buffers are full (before the step).
     """
-    R = s.size
-    active = np.ones(R, dtype=np.bool_)
+    R, S = s.size, m.terminal.size
+    noisy = m.reward_std.size > 0
     s2 = np.empty(R, dtype=np.int64)
-    a2 = np.empty(R, dtype=np.int64)
     rew = np.zeros(R)
-    term = np.zeros(R, dtype=np.bool_)
-    trunc = np.zeros(R, dtype=np.bool_)
     alpha = np.empty(R)
     eps = np.empty(R)
     idx = np.empty(R, dtype=np.int64)
     starts = np.empty(R, dtype=np.int64)
     taken, n_rows = 0, 0
-    # Few passes over the runs per step (each costs more than its work): the draws
-    # keep their order (every run's env uniform, then the reward noise; the agent's).
     while taken < step_limit and n_rows + R <= rows.shape[0]:
-        any_active = False
         step = steps0 + taken
-        for i in range(R):
-            active[i] = target_eps < 0 or episodes[i] < target_eps
-            any_active = any_active or active[i]
-            c = float(episodes[i]) if per_episode else float(step)
-            alpha[i] = schedule_value(sched, 0, c)
-            eps[i] = schedule_value(sched, 4, c)
-        if not any_active:
-            break
         if not algo_room(algo):
             err[0] = 2
             return taken, n_rows
-        # -- the env: one uniform per active run, then the reward noise
-        for i in range(R):
-            if not active[i]:
-                rew[i], term[i], trunc[i], s2[i] = 0.0, False, False, s[i]
-                continue
-            if m.row_empty[a[i] * m.terminal.size + s[i]]:
-                err[0], err[1], err[2] = 1, s[i], a[i]
-                return taken, n_rows
-            s2[i], rew[i] = _sample_successor(m, s[i], a[i], random(env_rng))
-            t[i] += 1
-            term[i] = m.terminal[s2[i]]
-            trunc[i] = not term[i] and m.max_steps > 0 and t[i] >= m.max_steps
-        if m.reward_std.size:
+        if noisy:  # the numpy sampler's order: every active run's uniform, then the noise
             for i in range(R):
-                if active[i]:
+                if target_eps >= 0 and episodes[i] >= target_eps:
+                    continue
+                if m.row_empty[a[i] * S + s[i]]:
+                    err[0], err[1], err[2] = 1, s[i], a[i]
+                    return taken, n_rows
+                s2[i], rew[i] = _sample_successor(m, s[i], a[i], random(env_rng))
+            for i in range(R):
+                if target_eps < 0 or episodes[i] < target_eps:
                     rew[i] += m.reward_std[a[i], s[i]] * normal(env_rng)
-        # -- the learner
-        algo_step(algo, s, a, rew, s2, term, trunc, active, alpha, eps, gamma, agent_rng, a2)
-        taken += 1
-        n_done = 0
+        # One pass does all of a run's step: the env (one uniform of env_rng, in
+        # run order), the schedules, the learner (agent_rng, in run order), the
+        # episode's bookkeeping. Runs at their episode target wait.
+        n_active, n_done = 0, 0
         for i in range(R):
-            s[i] = s2[i]
-            if not active[i]:
+            if target_eps >= 0 and episodes[i] >= target_eps:
                 continue
-            a[i] = a2[i]
+            n_active += 1
+            x, b = s[i], a[i]
+            if noisy:
+                x2, r = s2[i], rew[i]
+            else:
+                if m.row_empty[b * S + x]:
+                    err[0], err[1], err[2] = 1, x, b
+                    return taken, n_rows
+                x2, r = _sample_successor(m, x, b, random(env_rng))
+            t[i] += 1
+            te = m.terminal[x2]
+            tr = not te and m.max_steps > 0 and t[i] >= m.max_steps
+            c = float(episodes[i]) if per_episode else float(step)
+            a[i] = algo_step(
+                algo,
+                i,
+                x,
+                b,
+                r,
+                x2,
+                te,
+                tr,
+                schedule_value(sched, 0, c),
+                schedule_value(sched, 4, c),
+                gamma,
+                agent_rng,
+            )
+            s[i] = x2
             run_steps[i] += 1
-            ep_return[i] += rew[i]
+            ep_return[i] += r
             ep_length[i] += 1
-            if term[i] or trunc[i]:
+            if te or tr:
                 rows[n_rows, 0] = i
                 rows[n_rows, 1] = episodes[i]
                 rows[n_rows, 2] = run_steps[i]
@@ -471,6 +506,9 @@ def model_chunk(
                 ep_length[i] = 0
                 idx[n_done] = i
                 n_done += 1
+        if n_active == 0:
+            break
+        taken += 1
         if n_done:
             done = idx[:n_done]
             for j in range(n_done):

@@ -60,11 +60,11 @@ in run order within a call:
   (:func:`tdlab.tabular.prediction.sample_action`, as
   :func:`tdlab.explore.sample_categorical`);
 * epsilon-greedy (``mc-control`` without exploring starts, ``off-policy-mc``):
-  :func:`tdlab.tabular.kernels.select_epsilon_greedy` (``A`` tie-breaking
-  uniforms per run, then one uniform per run against epsilon, then one random
-  action per run);
-* greedy with random ties (exploring starts after the first step): ``A``
-  uniforms per run, the largest among the tied actions wins;
+  :func:`tdlab.tabular.kernels.epsilon_greedy_one`, two 64-bit draws per run
+  (one against epsilon, one for the action);
+* greedy with random ties (exploring starts after the first step): one 64-bit
+  draw per run picks among the tied actions
+  (:func:`tdlab.tabular.kernels.greedy_pick`);
 * exploring starts: per new episode one ``integers(K)`` for the start state
   (``K`` allowed states), then, after all start states, one ``integers(A)``
   per run for the first action.
@@ -193,13 +193,13 @@ class MCKernelState(NamedTuple):
     ep_i: np.ndarray  # (2, R, L) int64 episode buffers: S_t, A_t
     ep_f: np.ndarray  # (2, R, L) float64 episode buffers: R_{t+1}, b(A_t|S_t)
     length: np.ndarray  # (R,) steps in each run's buffer
-    run_i: np.ndarray  # (5, R) int64: last S', last truncated (0/1), scratch x3
+    run_i: np.ndarray  # (2, R) int64: last S', last truncated (0/1)
     run_f: np.ndarray  # (3, R) float64: last alpha, last epsilon, b(A|S) of the pending action
     occ: np.ndarray  # (K,) int64 scratch, zero between episodes
 
 
 # Rows of run_i and run_f.
-_LAST_S2, _LAST_TRUNC, _IDX, _AT, _GREEDY = 0, 1, 2, 3, 4
+_LAST_S2, _LAST_TRUNC = 0, 1
 _LAST_ALPHA, _LAST_EPS, _B_NEXT = 0, 1, 2
 
 
@@ -221,19 +221,6 @@ def _argmax_lowest(Q: np.ndarray, i: int, x: int) -> int:
         if Q[i, x, b] > Q[i, x, best]:
             best = b
     return best
-
-
-@njit(cache=True)
-def _greedy_random(Q: np.ndarray, i: int, x: int, st: np.ndarray) -> int:
-    # A uniform per action; the largest among the maxima wins (tdlab.explore.argmax_random).
-    m = _row_max(Q, i, x)
-    pick, key = 0, -1.0
-    for b in range(Q.shape[2]):
-        u = kernels.random(st)
-        take = (Q[i, x, b] == m) & (u > key)
-        pick = b if take else pick
-        key = u if take else key
-    return pick
 
 
 @njit(cache=True)
@@ -334,70 +321,83 @@ def _off_policy_prediction_episode(ep_i, ep_f, T, i, G, gamma, ratio, is_sums, f
         is_sums[2, i, x] += 1.0
 
 
-@njit(cache=True)
-def _act(kind, Q, act_cum, run_i, run_f, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
-    # The behaviour policy's actions of runs idx in states into out[idx[j]].
+@njit(cache=True, inline="always")
+def _act_one(kind, Q, act_cum, run_f, i, x, eps, st):  # type: ignore[no-untyped-def]
+    # The behaviour policy's action of run i in state x. (One return: numba
+    # inlines this, and early returns in inlined code lose the caller's writes.)
     if kind == PREDICTION or kind == OFF_POLICY_PREDICTION:
-        for j in range(idx.size):
-            out[idx[j]] = sample_action(act_cum, states[j], st)
+        b = sample_action(act_cum, x, st)
     elif kind == CONTROL_ES:
-        for j in range(idx.size):
-            out[idx[j]] = _greedy_random(Q, idx[j], states[j], st)
+        b = kernels.greedy_pick(Q, Q, False, i, x, kernels.next_uint64(st))
     else:
-        kernels.select_epsilon_greedy(Q, Q, False, idx, states, eps, st, run_i[_GREEDY], out)
+        b = kernels.epsilon_greedy_one(Q, Q, False, i, x, eps, st)
         if kind == OFF_POLICY_CONTROL:
-            for j in range(idx.size):
-                i = idx[j]
-                run_f[_B_NEXT, i] = _eps_greedy_prob(Q, i, states[j], out[i], eps[i])
+            run_f[_B_NEXT, i] = _eps_greedy_prob(Q, i, x, b, eps)
+    return b
 
 
 # ---------------------------------------------------------------------- the engine's hooks
 @njit(cache=True, inline="always")
 def _start(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
-    kind, Q, act_cum, run_i, run_f = algo.kind, algo.Q, algo.act_cum, algo.run_i, algo.run_f
+    kind = algo.kind
+    Q = algo.Q
+    act_cum = algo.act_cum
+    run_f = algo.run_f
     if kind == CONTROL_ES:  # a uniformly random first action
         A = Q.shape[2]
         for j in range(idx.size):
             out[idx[j]] = kernels.integers(st, A)
     else:
-        _act(kind, Q, act_cum, run_i, run_f, idx, states, eps, st, out)
+        for j in range(idx.size):
+            i = idx[j]
+            out[i] = _act_one(kind, Q, act_cum, run_f, i, states[j], eps[i], st)
 
 
 @njit(cache=True, inline="always")
-def _step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
-    kind, Q, table, act_cum = algo.kind, algo.Q, algo.table, algo.act_cum
-    ep_i, ep_f, length, run_i, run_f = algo.ep_i, algo.ep_f, algo.length, algo.run_i, algo.run_f
-    n = 0
-    for i in range(s.size):
-        if not active[i]:
-            continue
-        t = length[i]
-        ep_i[0, i, t] = s[i]
-        ep_i[1, i, t] = a[i]
-        ep_f[0, i, t] = r[i]
-        ep_f[1, i, t] = run_f[_B_NEXT, i]
-        length[i] = t + 1
-        run_i[_LAST_S2, i] = s2[i]
-        run_i[_LAST_TRUNC, i] = trunc[i]
-        run_f[_LAST_ALPHA, i] = alpha[i]
-        run_f[_LAST_EPS, i] = eps[i]
-        if term[i]:  # a terminal state is worth 0 (matters when the model is unknown)
-            if kind == PREDICTION:
-                table[i, s2[i]] = 0.0
-            elif kind != OFF_POLICY_PREDICTION:
-                for b in range(Q.shape[2]):
-                    Q[i, s2[i], b] = 0.0
-        run_i[_IDX, n] = i
-        run_i[_AT, n] = s2[i]
-        n += 1
-    _act(kind, Q, act_cum, run_i, run_f, run_i[_IDX, :n], run_i[_AT, :n], eps, st, a2)
+def _step(algo, i, s, a, r, s2, term, trunc, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
+    kind = algo.kind
+    Q = algo.Q
+    table = algo.table
+    act_cum = algo.act_cum
+    ep_i = algo.ep_i
+    ep_f = algo.ep_f
+    length = algo.length
+    run_i = algo.run_i
+    run_f = algo.run_f
+    t = length[i]
+    ep_i[0, i, t] = s
+    ep_i[1, i, t] = a
+    ep_f[0, i, t] = r
+    ep_f[1, i, t] = run_f[_B_NEXT, i]
+    length[i] = t + 1
+    run_i[_LAST_S2, i] = s2
+    run_i[_LAST_TRUNC, i] = trunc
+    run_f[_LAST_ALPHA, i] = alpha
+    run_f[_LAST_EPS, i] = eps
+    if term:  # a terminal state is worth 0 (matters when the model is unknown)
+        if kind == PREDICTION:
+            table[i, s2] = 0.0
+        elif kind != OFF_POLICY_PREDICTION:
+            for b in range(Q.shape[2]):
+                Q[i, s2, b] = 0.0
+    return _act_one(kind, Q, act_cum, run_f, i, s2, eps, st)
 
 
 @njit(cache=True, inline="always")
 def _end(algo, idx, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
-    kind, Q, C, table, counts = algo.kind, algo.Q, algo.C, algo.table, algo.counts
-    is_sums, ratio, occ = algo.is_sums, algo.ratio, algo.occ
-    ep_i, ep_f, length, run_i, run_f = algo.ep_i, algo.ep_f, algo.length, algo.run_i, algo.run_f
+    kind = algo.kind
+    Q = algo.Q
+    C = algo.C
+    table = algo.table
+    counts = algo.counts
+    is_sums = algo.is_sums
+    ratio = algo.ratio
+    occ = algo.occ
+    ep_i = algo.ep_i
+    ep_f = algo.ep_f
+    length = algo.length
+    run_i = algo.run_i
+    run_f = algo.run_f
     averages, first_visit, weighted, v_init = (
         algo.averages,
         algo.first_visit,
@@ -432,7 +432,9 @@ def _end(algo, idx, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
 
 @njit(cache=True, inline="always")
 def _start_states(algo, idx, st, out):  # type: ignore[no-untyped-def]
-    kind, es_states, start_state = algo.kind, algo.es_states, algo.start_state
+    kind = algo.kind
+    es_states = algo.es_states
+    start_state = algo.start_state
     if kind == CONTROL_ES:
         k = es_states.size
         for j in range(idx.size):
@@ -447,7 +449,8 @@ def _start_states(algo, idx, st, out):  # type: ignore[no-untyped-def]
 
 @njit(cache=True, inline="always")
 def _room(algo):  # type: ignore[no-untyped-def]
-    length, cap = algo.length, algo.ep_i.shape[2]
+    length = algo.length
+    cap = algo.ep_i.shape[2]
     for i in range(length.size):
         if length[i] >= cap:
             return False
@@ -768,7 +771,7 @@ class MonteCarlo(KernelAlgorithm):
             self._importance_tables(S, A)
             self.G_rho, self.C, self.N = self._is_sums  # views: sum rho G, sum rho, visits
         self.buf = EpisodeBuffer(R)
-        self._run_i = np.zeros((5, R), dtype=np.int64)
+        self._run_i = np.zeros((2, R), dtype=np.int64)
         self._run_f = np.zeros((3, R))
         self._run_f[_B_NEXT] = 1.0
         self.b_next = self._run_f[_B_NEXT]  # b(A|S) of each run's pending action

@@ -146,13 +146,11 @@ class NStepSarsaKernelState(NamedTuple):
     A: np.ndarray
     Rw: np.ndarray
     t: np.ndarray
-    runs: np.ndarray  # arange(R)
-    greedy: np.ndarray  # scratch (R,)
 
 
 @njit(cache=True)
 def _start(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
-    kernels.select_epsilon_greedy(algo.Q, algo.Q, False, idx, states, eps, st, algo.greedy, out)
+    kernels.select_epsilon_greedy(algo.Q, algo.Q, False, idx, states, eps, st, out)
 
 
 @njit(cache=True)
@@ -167,23 +165,21 @@ def _update(algo, i, tau, count, boot, x, b, alpha, gamma):  # type: ignore[no-u
 
 
 @njit(cache=True, inline="always")
-def _step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
-    Q, n = algo.Q, algo.n
-    kernels.select_epsilon_greedy(Q, Q, False, algo.runs, s2, eps, st, algo.greedy, a2)  # A_{t+1}
-    for i in range(Q.shape[0]):
-        if not active[i]:  # waits at the start of its next episode with an empty buffer
-            continue
-        T = buffer_push(algo.S, algo.A, algo.Rw, algo.t, i, s[i], a[i], r[i])
-        x, b = s2[i], a2[i]
-        if T >= n:
-            _update(algo, i, T - n, n, not term[i], x, b, alpha[i], gamma)
-        if term[i] or trunc[i]:
-            for count in range(n - 1, 0, -1):  # tau = T - count, increasing
-                if T >= count:
-                    _update(algo, i, T - count, count, trunc[i], x, b, alpha[i], gamma)
-        if term[i]:  # a terminal state is worth 0 (matters when the model is unknown)
-            for c in range(Q.shape[2]):
-                Q[i, x, c] = 0.0
+def _step(algo, i, s, a, r, s2, term, trunc, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
+    Q = algo.Q
+    n = algo.n
+    b = kernels.epsilon_greedy_one(Q, Q, False, i, s2, eps, st)  # A_{t+1}
+    T = buffer_push(algo.S, algo.A, algo.Rw, algo.t, i, s, a, r)
+    if T >= n:
+        _update(algo, i, T - n, n, not term, s2, b, alpha, gamma)
+    if term or trunc:
+        for count in range(n - 1, 0, -1):  # tau = T - count, increasing
+            if T >= count:
+                _update(algo, i, T - count, count, trunc, s2, b, alpha, gamma)
+    if term:  # a terminal state is worth 0 (matters when the model is unknown)
+        for c in range(Q.shape[2]):
+            Q[i, s2, c] = 0.0
+    return b
 
 
 @njit(cache=True)
@@ -221,8 +217,6 @@ class NStepSarsa(KernelAlgorithm):
             b.A,
             b.R,
             b.t,
-            self.runs,
-            np.zeros(self.runs.size, dtype=np.int64),
         )
 
     # -- tables ------------------------------------------------------------------

@@ -285,61 +285,57 @@ def _nstep_update(algo, i, tau, count, boot, x2, alpha, gamma):  # type: ignore[
     algo.V[i, x] += alpha * (G - algo.V[i, x])
 
 
-@njit(cache=True)
-def _step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
+@njit(cache=True, inline="always")
+def _step(algo, i, x, a, r, s2, term, trunc, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
     V = algo.V
     S = V.shape[1]
-    for i in range(s.size):
-        if not active[i]:
-            continue
-        x = s[i]
-        v2 = 0.0 if term[i] else V[i, s2[i]]
-        if algo.kind == TD0:
-            target = r[i] + gamma * v2
-            V[i, x] += alpha[i] * (target - V[i, x])
-        elif algo.kind == NSTEP_TD:
-            n, size = algo.n, algo.buf_S.shape[1]
-            t = algo.buf_t[i]
-            algo.buf_S[i, t % size] = x
-            algo.buf_A[i, t % size] = a[i]
-            algo.buf_R[i, (t + 1) % size] = r[i]
-            T = algo.buf_t[i] = t + 1
-            # The update whose n-th reward just arrived, then at the end of an
-            # episode the shorter pending ones, in increasing tau (the book's order).
-            if T >= n:
-                _nstep_update(algo, i, T - n, n, not term[i], s2[i], alpha[i], gamma)
-            if term[i] or trunc[i]:
-                for count in range(n - 1, 0, -1):
-                    if T >= count:
-                        _nstep_update(algo, i, T - count, count, trunc[i], s2[i], alpha[i], gamma)
+    v2 = 0.0 if term else V[i, s2]
+    if algo.kind == TD0:
+        V[i, x] += alpha * (r + gamma * v2 - V[i, x])
+    elif algo.kind == NSTEP_TD:
+        n = algo.n
+        size = algo.buf_S.shape[1]
+        t = algo.buf_t[i]
+        algo.buf_S[i, t % size] = x
+        algo.buf_A[i, t % size] = a
+        algo.buf_R[i, (t + 1) % size] = r
+        T = algo.buf_t[i] = t + 1
+        # The update whose n-th reward just arrived, then at the end of an
+        # episode the shorter pending ones, in increasing tau (the book's order).
+        if T >= n:
+            _nstep_update(algo, i, T - n, n, not term, s2, alpha, gamma)
+        if term or trunc:
+            for count in range(n - 1, 0, -1):
+                if T >= count:
+                    _nstep_update(algo, i, T - count, count, trunc, s2, alpha, gamma)
+    else:
+        z = algo.z
+        gl = gamma * algo.lam
+        v = V[i, x]
+        delta = r + gamma * v2 - v
+        if algo.trace == TRUE_ONLINE:
+            zs = z[i, x]  # z(S) before the decay
+            for y in range(S):
+                z[i, y] *= gl
+            z[i, x] += 1.0 - alpha * gl * zs
+            c = alpha * (delta + v - algo.v_old[i])
+            for y in range(S):
+                V[i, y] += c * z[i, y]
+            V[i, x] -= alpha * (v - algo.v_old[i])
+            algo.v_old[i] = v2
         else:
-            z, gl = algo.z, gamma * algo.lam
-            v = V[i, x]
-            delta = r[i] + gamma * v2 - v
-            if algo.trace == TRUE_ONLINE:
-                zs = z[i, x]  # z(S) before the decay
-                for y in range(S):
-                    z[i, y] *= gl
-                z[i, x] += 1.0 - alpha[i] * gl * zs
-                c = alpha[i] * (delta + v - algo.v_old[i])
-                for y in range(S):
-                    V[i, y] += c * z[i, y]
-                V[i, x] -= alpha[i] * (v - algo.v_old[i])
-                algo.v_old[i] = v2
+            for y in range(S):
+                z[i, y] *= gl
+            if algo.trace == ACCUMULATING:
+                z[i, x] += 1.0
             else:
-                for y in range(S):
-                    z[i, y] *= gl
-                if algo.trace == ACCUMULATING:
-                    z[i, x] += 1.0
-                else:
-                    z[i, x] = 1.0
-                c = alpha[i] * delta
-                for y in range(S):
-                    V[i, y] += c * z[i, y]
-        if term[i]:  # a terminal state is worth 0 (matters when the model is unknown)
-            V[i, s2[i]] = 0.0
-    for i in range(s.size):
-        a2[i] = sample_action(algo.cdf, s2[i], st)
+                z[i, x] = 1.0
+            c = alpha * delta
+            for y in range(S):
+                V[i, y] += c * z[i, y]
+    if term:  # a terminal state is worth 0 (matters when the model is unknown)
+        V[i, s2] = 0.0
+    return sample_action(algo.cdf, s2, st)
 
 
 @njit(cache=True)

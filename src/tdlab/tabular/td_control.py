@@ -44,9 +44,6 @@ def _kernel_state(name: str) -> Any:
         [
             ("Q", np.ndarray),  # (R, S, A)
             ("Q2", np.ndarray),  # Double Q's second table (the first one again otherwise)
-            ("runs", np.ndarray),  # arange(R)
-            ("greedy", np.ndarray),  # scratch (R,)
-            ("coin", np.ndarray),  # scratch (R,) bool
         ],
     )
 
@@ -61,25 +58,23 @@ DoubleQKernelState = _kernel_state("DoubleQKernelState")
 # more in reference counting than a one-run update.
 @njit(cache=True, inline="always")
 def _start(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
-    kernels.select_epsilon_greedy(algo.Q, algo.Q, False, idx, states, eps, st, algo.greedy, out)
+    kernels.select_epsilon_greedy(algo.Q, algo.Q, False, idx, states, eps, st, out)
 
 
 @njit(cache=True, inline="always")
 def _start_double(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
     # Double Q behaves epsilon-greedily on Q1 + Q2.
-    kernels.select_epsilon_greedy(algo.Q, algo.Q2, True, idx, states, eps, st, algo.greedy, out)
+    kernels.select_epsilon_greedy(algo.Q, algo.Q2, True, idx, states, eps, st, out)
 
 
 @njit(cache=True, inline="always")
-def _sarsa(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
+def _sarsa(algo, i, s, a, r, s2, term, trunc, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
     # A' first (the target needs it), from the table before the update.
     Q = algo.Q
-    kernels.select_epsilon_greedy(Q, Q, False, algo.runs, s2, eps, st, algo.greedy, a2)
-    for i in range(Q.shape[0]):
-        if active[i]:
-            live = 0.0 if term[i] else 1.0
-            target = r[i] + gamma * live * Q[i, s2[i], a2[i]]
-            Q[i, s[i], a[i]] += alpha[i] * (target - Q[i, s[i], a[i]])
+    a2 = kernels.epsilon_greedy_one(Q, Q, False, i, s2, eps, st)
+    live = 0.0 if term else 1.0
+    Q[i, s, a] += alpha * (r + gamma * live * Q[i, s2, a2] - Q[i, s, a])
+    return a2
 
 
 @njit(cache=True, inline="always")
@@ -102,57 +97,37 @@ def _greedy_target(Q, i, x, eps, expected):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True, inline="always")
-def _off_policy_target_step(algo, s, a, r, s2, term, active, alpha, eps, gamma, st, a2, expected):  # type: ignore[no-untyped-def]
+def _off_policy_target_step(algo, i, s, a, r, s2, term, alpha, eps, gamma, st, expected):  # type: ignore[no-untyped-def]
     # Q-learning (max) or Expected SARSA (expectation): update first, then A' from the new table.
     Q = algo.Q
-    for i in range(Q.shape[0]):
-        if active[i]:
-            live = 0.0 if term[i] else 1.0
-            target = r[i] + gamma * live * _greedy_target(Q, i, s2[i], eps[i], expected)
-            Q[i, s[i], a[i]] += alpha[i] * (target - Q[i, s[i], a[i]])
-    kernels.select_epsilon_greedy(Q, Q, False, algo.runs, s2, eps, st, algo.greedy, a2)
+    live = 0.0 if term else 1.0
+    target = r + gamma * live * _greedy_target(Q, i, s2, eps, expected)
+    Q[i, s, a] += alpha * (target - Q[i, s, a])
+    return kernels.epsilon_greedy_one(Q, Q, False, i, s2, eps, st)
 
 
 @njit(cache=True, inline="always")
-def _q_learning(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
-    _off_policy_target_step(algo, s, a, r, s2, term, active, alpha, eps, gamma, st, a2, False)
+def _q_learning(algo, i, s, a, r, s2, term, trunc, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
+    return _off_policy_target_step(algo, i, s, a, r, s2, term, alpha, eps, gamma, st, False)
 
 
 @njit(cache=True, inline="always")
-def _expected_sarsa(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
-    _off_policy_target_step(algo, s, a, r, s2, term, active, alpha, eps, gamma, st, a2, True)
+def _expected_sarsa(algo, i, s, a, r, s2, term, trunc, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
+    return _off_policy_target_step(algo, i, s, a, r, s2, term, alpha, eps, gamma, st, True)
 
 
 @njit(cache=True, inline="always")
-def _double_q(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
-    # A coin per run picks the table that learns; the other one evaluates the
-    # learner's greedy action (ties at random). Runs of the first table go
-    # first, as in the book's "with probability 0.5".
-    Q, Q2, coin = algo.Q, algo.Q2, algo.coin
-    R, A = Q.shape[0], Q.shape[2]
-    for i in range(R):
-        coin[i] = kernels.random(st) < 0.5
-    for first in (True, False):
-        learn = Q if first else Q2
-        judge = Q2 if first else Q
-        for i in range(R):
-            if coin[i] != first:
-                continue
-            x = s2[i]
-            m = -np.inf
-            for b in range(A):
-                m = max(m, learn[i, x, b])
-            best, key = 0, -1.0
-            for b in range(A):
-                u = kernels.random(st)
-                take = (learn[i, x, b] == m) & (u > key)
-                best = b if take else best
-                key = u if take else key
-            if active[i]:
-                live = 0.0 if term[i] else 1.0
-                target = r[i] + gamma * live * judge[i, x, best]
-                learn[i, s[i], a[i]] += alpha[i] * (target - learn[i, s[i], a[i]])
-    kernels.select_epsilon_greedy(Q, Q2, True, algo.runs, s2, eps, st, algo.greedy, a2)
+def _double_q(algo, i, s, a, r, s2, term, trunc, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
+    # Two draws: a coin picks the table that learns (the book's "with
+    # probability 0.5"), the second breaks ties in that table's greedy action,
+    # which the other table evaluates.
+    first = kernels.random(st) < 0.5
+    learn = algo.Q if first else algo.Q2
+    judge = algo.Q2 if first else algo.Q
+    best = kernels.greedy_pick(learn, learn, False, i, s2, kernels.next_uint64(st))
+    live = 0.0 if term else 1.0
+    learn[i, s, a] += alpha * (r + gamma * live * judge[i, s2, best] - learn[i, s, a])
+    return kernels.epsilon_greedy_one(algo.Q, algo.Q2, True, i, s2, eps, st)
 
 
 _STATES = {
@@ -190,14 +165,8 @@ class OneStepTD(KernelAlgorithm):
         self.Q2 = self.new_q(self.config.q_init) if self.name == "double-q" else None
 
     def make_state(self) -> Any:
-        R = self.runs.size
-        return self.state_class(
-            self.Q,
-            self.Q if self.Q2 is None else self.Q2,  # the kernels always take two tables
-            self.runs,
-            np.zeros(R, dtype=np.int64),
-            np.zeros(R, dtype=bool),
-        )
+        # The kernels always take two tables.
+        return self.state_class(self.Q, self.Q if self.Q2 is None else self.Q2)
 
     # -- tables ------------------------------------------------------------------
     def greedy_q(self) -> np.ndarray:

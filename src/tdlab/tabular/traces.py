@@ -118,13 +118,11 @@ class TraceKernelState(NamedTuple):
     pairs: np.ndarray  # (R, S*A) int64: flat indices of the listed pairs, in order of first visit
     n_listed: np.ndarray  # (R,) int64: length of each run's list
     q_old: np.ndarray  # (R,) true online's Q_old
-    runs: np.ndarray  # arange(R)
-    greedy: np.ndarray  # scratch (R,)
 
 
 @njit(cache=True)
 def _start(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
-    kernels.select_epsilon_greedy(algo.Q, algo.Q, False, idx, states, eps, st, algo.greedy, out)
+    kernels.select_epsilon_greedy(algo.Q, algo.Q, False, idx, states, eps, st, out)
 
 
 @njit(cache=True, inline="always")
@@ -138,74 +136,80 @@ def _cut(zf, listed, pairs, count, i):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True, inline="always")
-def _step(algo, s, a, r, s2, term, trunc, active, alpha, eps, gamma, st, a2):  # type: ignore[no-untyped-def]
-    Q, Qf, zf, q_old = algo.Q, algo.Qf, algo.zf, algo.q_old
-    listed, pairs, count = algo.listed, algo.pairs, algo.n_listed
-    sarsa, trace = algo.sarsa, algo.trace
+def _step(algo, i, s, a, r, x, term, trunc, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
+    Q = algo.Q
+    Qf = algo.Qf
+    zf = algo.zf
+    q_old = algo.q_old
+    listed = algo.listed
+    pairs = algo.pairs
+    count = algo.n_listed
+    sarsa = algo.sarsa
+    trace = algo.trace
     A = Q.shape[2]
-    # A' first, for every run (the draws of one-step SARSA), from the table before the update.
-    kernels.select_epsilon_greedy(Q, Q, False, algo.runs, s2, eps, st, algo.greedy, a2)
+    # A' first (the draws of one-step SARSA), from the table before the update.
+    b = kernels.epsilon_greedy_one(Q, Q, False, i, x, eps, st)
     decay = gamma * algo.lam
-    for i in range(Q.shape[0]):
-        if not active[i]:  # waits at the start of its next episode: z is 0, nothing to learn
-            continue
-        x, b = s2[i], a2[i]
-        if sarsa:
-            boot = Q[i, x, b]
-            keep = decay != 0.0
+    if sarsa:
+        boot = Q[i, x, b]
+        keep = decay != 0.0
+    else:
+        boot = -np.inf
+        for b2 in range(A):
+            boot = max(boot, Q[i, x, b2])
+        keep = decay != 0.0 and Q[i, x, b] >= boot  # A' ties with the best: greedy
+    live = 0.0 if term else 1.0
+    p = s * A + a
+    q = Qf[i, p]
+    delta = r + gamma * live * boot - q
+    if not listed[i, p]:  # first visit in this episode: onto the list
+        listed[i, p] = True
+        pairs[i, count[i]] = p
+        count[i] += 1
+    n = count[i]
+    if trace == DUTCH:
+        # z <- gamma lambda z + (1 - alpha gamma lambda z(S,A)) e_SA, then
+        # Q += alpha (delta + Q - Q_old) z - alpha (Q - Q_old) e_SA.
+        z_sa = zf[i, p]
+        for k in range(n):
+            zf[i, pairs[i, k]] *= decay
+        zf[i, p] += 1.0 - alpha * decay * z_sa
+        c1 = alpha * (delta + q - q_old[i])
+        for k in range(n):
+            j = pairs[i, k]
+            Qf[i, j] += c1 * zf[i, j]
+        Qf[i, p] -= alpha * (q - q_old[i])
+        q_old[i] = live * boot
+        if decay == 0.0:  # every trace is exactly 0 again
+            _cut(zf, listed, pairs, count, i)
+    else:
+        if trace == ACCUMULATING:
+            zf[i, p] += 1.0
         else:
-            boot = -np.inf
-            for b2 in range(A):
-                boot = max(boot, Q[i, x, b2])
-            keep = decay != 0.0 and Q[i, x, b] >= boot  # A' ties with the best: greedy
-        live = 0.0 if term[i] else 1.0
-        p = s[i] * A + a[i]
-        q = Qf[i, p]
-        delta = r[i] + gamma * live * boot - q
-        if not listed[i, p]:  # first visit in this episode: onto the list
-            listed[i, p] = True
-            pairs[i, count[i]] = p
-            count[i] += 1
-        n = count[i]
-        if trace == DUTCH:
-            # z <- gamma lambda z + (1 - alpha gamma lambda z(S,A)) e_SA, then
-            # Q += alpha (delta + Q - Q_old) z - alpha (Q - Q_old) e_SA.
-            z_sa = zf[i, p]
-            for k in range(n):
-                zf[i, pairs[i, k]] *= decay
-            zf[i, p] += 1.0 - alpha[i] * decay * z_sa
-            c1 = alpha[i] * (delta + q - q_old[i])
+            zf[i, p] = 1.0
+        c0 = alpha * delta
+        if keep:
             for k in range(n):
                 j = pairs[i, k]
-                Qf[i, j] += c1 * zf[i, j]
-            Qf[i, p] -= alpha[i] * (q - q_old[i])
-            q_old[i] = live * boot
-            if decay == 0.0:  # every trace is exactly 0 again
-                _cut(zf, listed, pairs, count, i)
+                Qf[i, j] += c0 * zf[i, j]
+                zf[i, j] *= decay
         else:
-            if trace == ACCUMULATING:
-                zf[i, p] += 1.0
-            else:
-                zf[i, p] = 1.0
-            c0 = alpha[i] * delta
-            if keep:
-                for k in range(n):
-                    j = pairs[i, k]
-                    Qf[i, j] += c0 * zf[i, j]
-                    zf[i, j] *= decay
-            else:
-                for k in range(n):
-                    j = pairs[i, k]
-                    Qf[i, j] += c0 * zf[i, j]
-                _cut(zf, listed, pairs, count, i)
-        if term[i]:  # a terminal state is worth 0 (matters when the model is unknown)
-            for b2 in range(A):
-                Q[i, x, b2] = 0.0
+            for k in range(n):
+                j = pairs[i, k]
+                Qf[i, j] += c0 * zf[i, j]
+            _cut(zf, listed, pairs, count, i)
+    if term:  # a terminal state is worth 0 (matters when the model is unknown)
+        for b2 in range(A):
+            Q[i, x, b2] = 0.0
+    return b
 
 
 @njit(cache=True)
 def _end(algo, idx, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
-    zf, listed, pairs, count = algo.zf, algo.listed, algo.pairs, algo.n_listed
+    zf = algo.zf
+    listed = algo.listed
+    pairs = algo.pairs
+    count = algo.n_listed
     for j in range(idx.size):
         _cut(zf, listed, pairs, count, idx[j])
         algo.q_old[idx[j]] = 0.0
@@ -252,8 +256,6 @@ class TraceControl(KernelAlgorithm):
             self._pairs,
             self._count,
             self.q_old,
-            self.runs,
-            np.zeros(R, dtype=np.int64),
         )
 
     # -- tables ------------------------------------------------------------------
