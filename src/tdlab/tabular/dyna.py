@@ -101,22 +101,22 @@ def _start(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True, inline="always")
-def _step(algo, i, x, b, r, x2, term, trunc, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
+def _step(algo, i, s, a, r, s2, term, trunc, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
     Q = algo.Q
     live = 0.0 if term else 1.0
     # (d) direct RL
-    _q_update(Q, i, x, b, r, x2, live, alpha, gamma)
+    _q_update(Q, i, s, a, r, s2, live, alpha, gamma)
     # (e) model learning: first visits join the lists planning samples from
-    if algo.n_actions[i, x] == 0:
-        algo.states_seen[i, algo.n_states[i]] = x
+    if algo.n_actions[i, s] == 0:
+        algo.states_seen[i, algo.n_states[i]] = s
         algo.n_states[i] += 1
-    if not algo.seen[i, x, b]:
-        algo.actions_seen[i, x, algo.n_actions[i, x]] = b
-        algo.n_actions[i, x] += 1
-        algo.seen[i, x, b] = True
-    algo.model_next[i, x, b] = x2
-    algo.model_reward[i, x, b] = r
-    algo.model_live[i, x, b] = live
+    if not algo.seen[i, s, a]:
+        algo.actions_seen[i, s, algo.n_actions[i, s]] = a
+        algo.n_actions[i, s] += 1
+        algo.seen[i, s, a] = True
+    algo.model_next[i, s, a] = s2
+    algo.model_reward[i, s, a] = r
+    algo.model_live[i, s, a] = live
     # (f) planning: uniform over observed states, then over the actions taken there
     for _ in range(algo.planning_steps):
         # (kernels.integers types as float64 in numba: its two returns unify so)
@@ -133,7 +133,7 @@ def _step(algo, i, x, b, r, x2, term, trunc, alpha, eps, gamma, st):  # type: ig
             alpha,
             gamma,
         )
-    return kernels.epsilon_greedy_one(Q, Q, False, i, x2, eps, st)
+    return kernels.epsilon_greedy_one(Q, Q, False, i, s2, eps, st)
 
 
 DynaKernelState.start_kernel = _start  # type: ignore[attr-defined]

@@ -89,7 +89,7 @@ def schedule_values(p: np.ndarray, off: int, counts: np.ndarray, out: np.ndarray
 # draws on demand (a tie-break only on ties) and a rejection loop both cost
 # more than the whole rest of a step (mispredictions; numba's reference
 # counting around a call in a conditional block).
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def below(v: Any, n: int) -> int:
     """``floor(v * n / 2**64)``: an integer in [0, n) from the 64-bit draw ``v`` (``0 < n < 2**32``)."""
     nn = np.uint64(n)
@@ -123,9 +123,21 @@ def epsilon_greedy_one(
     """Run ``i``'s epsilon-greedy action in state ``x`` (on ``Q + Q2`` when ``both``): two draws."""
     u = float(next_uint64(st) >> _U11) * _TWO53
     v = next_uint64(st)
-    explore = below(v, Q.shape[2])
-    greedy = greedy_pick(Q, Q2, both, i, x, v)
-    return explore if u < eps else greedy
+    A = Q.shape[2]
+    # greedy_pick's body, written out: a level of inlining costs a second of compile time.
+    best = -np.inf
+    for b in range(A):
+        best = max(best, Q[i, x, b] + Q2[i, x, b] if both else Q[i, x, b])
+    ties = 0
+    for b in range(A):
+        ties += np.int64((Q[i, x, b] + Q2[i, x, b] if both else Q[i, x, b]) == best)
+    k = below(v, ties)
+    pick = 0
+    for b in range(A):
+        hit = np.int64((Q[i, x, b] + Q2[i, x, b] if both else Q[i, x, b]) == best)
+        pick = b if (hit == 1) & (k == 0) else pick
+        k -= hit
+    return below(v, A) if u < eps else pick
 
 
 @njit(cache=True)
@@ -214,22 +226,15 @@ def _hook(algo: Any, name: str, required: bool) -> Any:
 
 @overload(algo_start, jit_options=_CACHED, inline="always")
 def _ov_start(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
-    fn = _hook(algo, "start_kernel", True)
-
-    def impl(algo, idx, states, eps, st, out):  # type: ignore[no-untyped-def]
-        fn(algo, idx, states, eps, st, out)
-
-    return impl
+    return _hook(algo, "start_kernel", True).py_func  # (see _ov_step)
 
 
 @overload(algo_step, jit_options=_CACHED, inline="always")
 def _ov_step(algo, i, s, a, r, s2, term, trunc, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
-    fn = _hook(algo, "step_kernel", True)
-
-    def impl(algo, i, s, a, r, s2, term, trunc, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
-        return fn(algo, i, s, a, r, s2, term, trunc, alpha, eps, gamma, st)
-
-    return impl
+    # The hook's own Python function is the implementation: one level of
+    # inlining less than a wrapper calling it (numba re-runs its passes and
+    # copies the callee's IR at every level, the bulk of the compile time).
+    return _hook(algo, "step_kernel", True).py_func
 
 
 @overload(algo_end, jit_options=_CACHED, inline="always")
@@ -364,7 +369,13 @@ def _sample_successor(m: Any, x: int, b: int, u: float) -> tuple[int, float]:
     return m.succ[pos], rew
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
+def _noise(st: np.ndarray) -> float:
+    # A call, not inlined: the ziggurat's code would double the engine's compile time.
+    return normal(st)
+
+
+@njit(cache=True)
 def _sample_start(m: Any, st: np.ndarray) -> int:
     if m.start_only >= 0:
         return m.start_only
@@ -440,8 +451,14 @@ def model_chunk(
     idx = np.empty(R, dtype=np.int64)
     starts = np.empty(R, dtype=np.int64)
     taken, n_rows = 0, 0
+    if per_episode:  # each run's values change with its episode count only
+        for i in range(R):
+            alpha[i] = schedule_value(sched, 0, float(episodes[i]))
+            eps[i] = schedule_value(sched, 4, float(episodes[i]))
     while taken < step_limit and n_rows + R <= rows.shape[0]:
         step = steps0 + taken
+        al = schedule_value(sched, 0, float(step))  # the values now, when counted in steps
+        ep = schedule_value(sched, 4, float(step))
         if not algo_room(algo):
             err[0] = 2
             return taken, n_rows
@@ -455,7 +472,7 @@ def model_chunk(
                 s2[i], rew[i] = _sample_successor(m, s[i], a[i], random(env_rng))
             for i in range(R):
                 if target_eps < 0 or episodes[i] < target_eps:
-                    rew[i] += m.reward_std[a[i], s[i]] * normal(env_rng)
+                    rew[i] += m.reward_std[a[i], s[i]] * _noise(env_rng)
         # One pass does all of a run's step: the env (one uniform of env_rng, in
         # run order), the schedules, the learner (agent_rng, in run order), the
         # episode's bookkeeping. Runs at their episode target wait.
@@ -475,7 +492,6 @@ def model_chunk(
             t[i] += 1
             te = m.terminal[x2]
             tr = not te and m.max_steps > 0 and t[i] >= m.max_steps
-            c = float(episodes[i]) if per_episode else float(step)
             a[i] = algo_step(
                 algo,
                 i,
@@ -485,8 +501,8 @@ def model_chunk(
                 x2,
                 te,
                 tr,
-                schedule_value(sched, 0, c),
-                schedule_value(sched, 4, c),
+                alpha[i] if per_episode else al,
+                eps[i] if per_episode else ep,
                 gamma,
                 agent_rng,
             )

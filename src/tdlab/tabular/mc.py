@@ -323,8 +323,7 @@ def _off_policy_prediction_episode(ep_i, ep_f, T, i, G, gamma, ratio, is_sums, f
 
 @njit(cache=True, inline="always")
 def _act_one(kind, Q, act_cum, run_f, i, x, eps, st):  # type: ignore[no-untyped-def]
-    # The behaviour policy's action of run i in state x. (One return: numba
-    # inlines this, and early returns in inlined code lose the caller's writes.)
+    # The behaviour policy's action of run i in state x.
     if kind == PREDICTION or kind == OFF_POLICY_PREDICTION:
         b = sample_action(act_cum, x, st)
     elif kind == CONTROL_ES:

@@ -286,17 +286,17 @@ def _nstep_update(algo, i, tau, count, boot, x2, alpha, gamma):  # type: ignore[
 
 
 @njit(cache=True, inline="always")
-def _step(algo, i, x, a, r, s2, term, trunc, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
+def _step(algo, i, s, a, r, s2, term, trunc, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
     V = algo.V
     S = V.shape[1]
     v2 = 0.0 if term else V[i, s2]
     if algo.kind == TD0:
-        V[i, x] += alpha * (r + gamma * v2 - V[i, x])
+        V[i, s] += alpha * (r + gamma * v2 - V[i, s])
     elif algo.kind == NSTEP_TD:
         n = algo.n
         size = algo.buf_S.shape[1]
         t = algo.buf_t[i]
-        algo.buf_S[i, t % size] = x
+        algo.buf_S[i, t % size] = s
         algo.buf_A[i, t % size] = a
         algo.buf_R[i, (t + 1) % size] = r
         T = algo.buf_t[i] = t + 1
@@ -311,25 +311,25 @@ def _step(algo, i, x, a, r, s2, term, trunc, alpha, eps, gamma, st):  # type: ig
     else:
         z = algo.z
         gl = gamma * algo.lam
-        v = V[i, x]
+        v = V[i, s]
         delta = r + gamma * v2 - v
         if algo.trace == TRUE_ONLINE:
-            zs = z[i, x]  # z(S) before the decay
+            zs = z[i, s]  # z(S) before the decay
             for y in range(S):
                 z[i, y] *= gl
-            z[i, x] += 1.0 - alpha * gl * zs
+            z[i, s] += 1.0 - alpha * gl * zs
             c = alpha * (delta + v - algo.v_old[i])
             for y in range(S):
                 V[i, y] += c * z[i, y]
-            V[i, x] -= alpha * (v - algo.v_old[i])
+            V[i, s] -= alpha * (v - algo.v_old[i])
             algo.v_old[i] = v2
         else:
             for y in range(S):
                 z[i, y] *= gl
             if algo.trace == ACCUMULATING:
-                z[i, x] += 1.0
+                z[i, s] += 1.0
             else:
-                z[i, x] = 1.0
+                z[i, s] = 1.0
             c = alpha * delta
             for y in range(S):
                 V[i, y] += c * z[i, y]

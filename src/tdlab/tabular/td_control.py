@@ -96,24 +96,25 @@ def _greedy_target(Q, i, x, eps, expected):  # type: ignore[no-untyped-def]
     return v
 
 
+# Q-learning and Expected SARSA: the update first, then A' from the new table.
+# (Each hook is one body, not a call of a shared one: numba copies the IR of
+# every inlined level at every use, which is most of the compile time.)
 @njit(cache=True, inline="always")
-def _off_policy_target_step(algo, i, s, a, r, s2, term, alpha, eps, gamma, st, expected):  # type: ignore[no-untyped-def]
-    # Q-learning (max) or Expected SARSA (expectation): update first, then A' from the new table.
+def _q_learning(algo, i, s, a, r, s2, term, trunc, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
     Q = algo.Q
     live = 0.0 if term else 1.0
-    target = r + gamma * live * _greedy_target(Q, i, s2, eps, expected)
+    target = r + gamma * live * _greedy_target(Q, i, s2, eps, False)
     Q[i, s, a] += alpha * (target - Q[i, s, a])
     return kernels.epsilon_greedy_one(Q, Q, False, i, s2, eps, st)
 
 
 @njit(cache=True, inline="always")
-def _q_learning(algo, i, s, a, r, s2, term, trunc, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
-    return _off_policy_target_step(algo, i, s, a, r, s2, term, alpha, eps, gamma, st, False)
-
-
-@njit(cache=True, inline="always")
 def _expected_sarsa(algo, i, s, a, r, s2, term, trunc, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
-    return _off_policy_target_step(algo, i, s, a, r, s2, term, alpha, eps, gamma, st, True)
+    Q = algo.Q
+    live = 0.0 if term else 1.0
+    target = r + gamma * live * _greedy_target(Q, i, s2, eps, True)
+    Q[i, s, a] += alpha * (target - Q[i, s, a])
+    return kernels.epsilon_greedy_one(Q, Q, False, i, s2, eps, st)
 
 
 @njit(cache=True, inline="always")

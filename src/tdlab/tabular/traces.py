@@ -136,7 +136,7 @@ def _cut(zf, listed, pairs, count, i):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True, inline="always")
-def _step(algo, i, s, a, r, x, term, trunc, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
+def _step(algo, i, s, a, r, s2, term, trunc, alpha, eps, gamma, st):  # type: ignore[no-untyped-def]
     Q = algo.Q
     Qf = algo.Qf
     zf = algo.zf
@@ -148,16 +148,16 @@ def _step(algo, i, s, a, r, x, term, trunc, alpha, eps, gamma, st):  # type: ign
     trace = algo.trace
     A = Q.shape[2]
     # A' first (the draws of one-step SARSA), from the table before the update.
-    b = kernels.epsilon_greedy_one(Q, Q, False, i, x, eps, st)
+    b = kernels.epsilon_greedy_one(Q, Q, False, i, s2, eps, st)
     decay = gamma * algo.lam
     if sarsa:
-        boot = Q[i, x, b]
+        boot = Q[i, s2, b]
         keep = decay != 0.0
     else:
         boot = -np.inf
         for b2 in range(A):
-            boot = max(boot, Q[i, x, b2])
-        keep = decay != 0.0 and Q[i, x, b] >= boot  # A' ties with the best: greedy
+            boot = max(boot, Q[i, s2, b2])
+        keep = decay != 0.0 and Q[i, s2, b] >= boot  # A' ties with the best: greedy
     live = 0.0 if term else 1.0
     p = s * A + a
     q = Qf[i, p]
@@ -200,7 +200,7 @@ def _step(algo, i, s, a, r, x, term, trunc, alpha, eps, gamma, st):  # type: ign
             _cut(zf, listed, pairs, count, i)
     if term:  # a terminal state is worth 0 (matters when the model is unknown)
         for b2 in range(A):
-            Q[i, x, b2] = 0.0
+            Q[i, s2, b2] = 0.0
     return b
 
 
