@@ -104,7 +104,9 @@ def test_epsilon_greedy_draws_two_numbers_and_picks_uniformly_among_ties():
     st = kernels.rng_state(gen_a)
     out, picks = np.zeros(1, dtype=np.int64), np.zeros((3, 4))
     for k, x in enumerate(states):
-        kernels.select_epsilon_greedy(Q, Q, False, runs, states[k : k + 1], np.full(1, eps), st, out)
+        kernels.select_epsilon_greedy(
+            Q, Q, False, runs, states[k : k + 1], np.full(1, eps), st, out
+        )
         if k < 2_000:
             assert out[0] == epsilon_greedy_draws(rows[x], eps, gen_b)
         picks[x, out[0]] += 1

@@ -182,7 +182,8 @@ def book_dyna_q(agent, n: int):
     def start(idx, s):
         eps = algo.current_epsilon()
         return np.array(
-            [epsilon_greedy_draws(Q[i, x], eps[i], agent.rng) for i, x in zip(idx, s)], dtype=int
+            [epsilon_greedy_draws(Q[i, x], eps[i], agent.rng) for i, x in zip(idx, s, strict=True)],
+            dtype=int,
         )
 
     def step(s, a, r, s2, term, trunc, active):
