@@ -250,8 +250,10 @@ class WarehouseEnv(ParallelEnv):
             )
         if render_mode not in (None, "rgb_array"):
             raise ConfigError(f"render_mode must be None or 'rgb_array', got {render_mode!r}.")
-        if render_mode == "rgb_array" and sys.platform.startswith("linux") and not os.environ.get(
-            "DISPLAY"
+        if (
+            render_mode == "rgb_array"
+            and sys.platform.startswith("linux")
+            and not os.environ.get("DISPLAY")
         ):
             raise ConfigError(
                 "render_mode='rgb_array' needs an X display, because rware draws through a pyglet "
@@ -293,8 +295,12 @@ class WarehouseEnv(ParallelEnv):
 
         self.possible_agents = [f"robot_{i}" for i in range(n_agents)]
         self.agents: list[str] = []
-        self._obs_spaces = {a: self._env.observation_space[i] for i, a in enumerate(self.possible_agents)}
-        self._act_spaces = {a: self._env.action_space[i] for i, a in enumerate(self.possible_agents)}
+        self._obs_spaces = {
+            a: self._env.observation_space[i] for i, a in enumerate(self.possible_agents)
+        }
+        self._act_spaces = {
+            a: self._env.action_space[i] for i, a in enumerate(self.possible_agents)
+        }
         self.observation_spaces = dict(self._obs_spaces)
         self.action_spaces = dict(self._act_spaces)
         dim = sum(int(np.prod(s.shape)) for s in self._obs_spaces.values())
@@ -336,9 +342,11 @@ class WarehouseEnv(ParallelEnv):
         self.agents = list(self.possible_agents)
         self.deliveries = 0
         self.steps = 0
-        return dict(zip(self.agents, obs)), {a: {"deliveries": 0} for a in self.agents}
+        return dict(zip(self.agents, obs, strict=True)), {a: {"deliveries": 0} for a in self.agents}
 
-    def step(self, actions: dict[str, Any]) -> tuple[
+    def step(
+        self, actions: dict[str, Any]
+    ) -> tuple[
         dict[str, np.ndarray],
         dict[str, float],
         dict[str, bool],
@@ -361,9 +369,11 @@ class WarehouseEnv(ParallelEnv):
             raise ConfigError(
                 f"actions must be integers in [0, 5) (rware's Discrete(5)), got {actions!r}."
             ) from None
-        for a, u in zip(self.agents, joint):
+        for a, u in zip(self.agents, joint, strict=True):
             if not 0 <= u < 5:
-                raise ConfigError(f"action of {a} must be an integer in [0, 5), got {actions[a]!r}.")
+                raise ConfigError(
+                    f"action of {a} must be an integer in [0, 5), got {actions[a]!r}."
+                )
 
         env = self._env
         two_stage = self.reward_type == "two-stage"
@@ -377,14 +387,16 @@ class WarehouseEnv(ParallelEnv):
         elif self.reward_type == "global":
             delivered = round(rewards[0])
         else:
-            returned = sum(h and not r.has_delivered for h, r in zip(had_delivered, env.agents))
+            returned = sum(
+                h and not r.has_delivered for h, r in zip(had_delivered, env.agents, strict=True)
+            )
             delivered = round(2.0 * sum(rewards) - returned)
         self.deliveries += delivered
 
         agents = self.agents
         over = bool(done or truncated)
-        observations = dict(zip(agents, obs))
-        reward = {a: float(r) for a, r in zip(agents, rewards)}
+        observations = dict(zip(agents, obs, strict=True))
+        reward = {a: float(r) for a, r in zip(agents, rewards, strict=True)}
         terminations = dict.fromkeys(agents, False)
         truncations = dict.fromkeys(agents, over)
         infos = {a: {"deliveries": self.deliveries} for a in agents}
@@ -399,7 +411,9 @@ class WarehouseEnv(ParallelEnv):
     def render(self) -> np.ndarray | None:
         """rware's picture of the grid, ``(H, W, 3)`` uint8, under ``render_mode="rgb_array"``."""
         if self.render_mode is None:
-            gym.logger.warn("WarehouseEnv.render() was called with render_mode=None; nothing drawn.")
+            gym.logger.warn(
+                "WarehouseEnv.render() was called with render_mode=None; nothing drawn."
+            )
             return None
         try:
             return self._env.render(mode="rgb_array")
