@@ -31,7 +31,7 @@ class AlgoInfo:
     """
 
     name: str
-    family: str  # "prediction", "control", "bandit", "dp", "deep"
+    family: str  # "prediction", "control", "bandit", "dp", "deep", "marl"
     module: str
     builder: str
     summary: str
@@ -269,6 +269,26 @@ register(
     actions=("Box",),
 )
 
+# Multi-agent (tdlab.marl, the marl extra): PettingZoo parallel envs ----------------
+register(
+    "ippo",
+    "marl",
+    "tdlab.marl.ppo",
+    "build",
+    "independent PPO with one shared network, agent id as input (de Witt et al. 2020)",
+    observations=("Box", "Discrete", "MultiDiscrete", "MultiBinary", "Dict", "Tuple"),
+    actions=("Discrete",),
+)
+register(
+    "mappo",
+    "marl",
+    "tdlab.marl.ppo",
+    "build",
+    "multi-agent PPO: the shared actor, a centralized critic on the global state (Yu et al. 2022)",
+    observations=("Box", "Discrete", "MultiDiscrete", "MultiBinary", "Dict", "Tuple"),
+    actions=("Discrete",),
+)
+
 
 def support_matrix_markdown() -> str:
     """The support matrix as a Markdown table (the README holds this very text; a test checks).
@@ -345,7 +365,7 @@ def make_agent(
     [1, 1, 1, 1]
     """
     info = algorithm_info(algo)
-    if isinstance(env, str):
+    if isinstance(env, str) and info.family != "marl":  # marl learners make their env copies
         import gymnasium as gym
 
         import tdlab.envs  # noqa: F401  (registers tdlab's ids)

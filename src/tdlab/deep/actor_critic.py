@@ -64,6 +64,12 @@ class ActorCritic(nn.Module):
     Input: a packed observation batch ``(B, *packer.shape)`` (the rows of
     :class:`~tdlab.deep.common.ObsPacker`); Dict and Tuple rows are split back into
     their leaves here, so storage and export see one tensor.
+
+    ``slices = ((a, b), (c, d))`` (vector observations only) gives each network
+    its own columns: the policy reads ``x[:, a:b]`` and the value network
+    ``x[:, c:d]``. A centralized critic (MAPPO) is this: rows ``[own observation
+    | agent id | global state]``, the actor on the first two, the critic on the
+    last two (:mod:`tdlab.marl.vector`).
     """
 
     def __init__(
@@ -74,17 +80,34 @@ class ActorCritic(nn.Module):
         activation: str = "tanh",
         ortho: bool = True,
         critic: bool = True,
+        slices: tuple[tuple[int, int], tuple[int, int]] | None = None,
     ) -> None:
         super().__init__()
         self.packer = packer
         space = packer.space
-        self.pi_encoder = make_encoder(space, net_arch["pi"], activation, ortho)
+        pi_space = vf_space = space
+        self.slices = None if slices is None else (tuple(slices[0]), tuple(slices[1]))
+        if self.slices is not None:
+            from gymnasium import spaces
+
+            if packer.structured or len(packer.shape) != 1:
+                raise ConfigError(f"input slices need vector observations, got {packer.space}.")
+            width = packer.shape[0]
+            for lo, hi in self.slices:
+                if not 0 <= lo < hi <= width:
+                    raise ConfigError(
+                        f"input slice ({lo}, {hi}) does not fit observations of {width} columns."
+                    )
+            (a, b), (c, d) = self.slices
+            pi_space = spaces.Box(-np.inf, np.inf, (b - a,), np.float32)
+            vf_space = spaces.Box(-np.inf, np.inf, (d - c,), np.float32)
+        self.pi_encoder = make_encoder(pi_space, net_arch["pi"], activation, ortho)
         self.pi_head = nn.Linear(self.pi_encoder.out_dim, spec.head.out_dim)
         self.head = spec.head
         self.vf_encoder: nn.Module | None = None
         self.vf_head: nn.Module | None = None
         if critic:
-            self.vf_encoder = make_encoder(space, net_arch["vf"], activation, ortho)
+            self.vf_encoder = make_encoder(vf_space, net_arch["vf"], activation, ortho)
             self.vf_head = nn.Linear(self.vf_encoder.out_dim, 1)
         if ortho:
             _ortho_init(self.pi_head, 0.01)
@@ -103,25 +126,36 @@ class ActorCritic(nn.Module):
             return x
         return _unpack_tensor(self.packer, x)
 
+    def _pi_x(self, x: torch.Tensor) -> torch.Tensor:
+        return x if self.slices is None else x[..., self.slices[0][0] : self.slices[0][1]]
+
+    def _vf_x(self, x: torch.Tensor) -> torch.Tensor:
+        return x if self.slices is None else x[..., self.slices[1][0] : self.slices[1][1]]
+
     def actor(self, x: torch.Tensor) -> torch.Tensor:
         """The action distribution's parameters: logits ``(B, n)`` / ``(B, sum nvec)``, or means."""
         if self._pi_chain is not None:
-            return _run_chain(self._pi_chain, x)
-        return self.pi_head(self.pi_encoder(self._input(x)))
+            return _run_chain(self._pi_chain, self._pi_x(x))
+        return self.pi_head(self.pi_encoder(self._input(self._pi_x(x))))
 
     def critic(self, x: torch.Tensor) -> torch.Tensor:
         """``V(s)``, shape ``(B,)``."""
         if self._vf_chain is not None:
-            return _run_chain(self._vf_chain, x).squeeze(-1)
+            return _run_chain(self._vf_chain, self._vf_x(x)).squeeze(-1)
         assert self.vf_encoder is not None and self.vf_head is not None
-        return self.vf_head(self.vf_encoder(self._input(x))).squeeze(-1)
+        return self.vf_head(self.vf_encoder(self._input(self._vf_x(x)))).squeeze(-1)
 
     def forward(self, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """``(distribution parameters, V(s))`` of a batch."""
         if self._pi_chain is not None and self._vf_chain is not None:
-            return _run_chain(self._pi_chain, x), _run_chain(self._vf_chain, x).squeeze(-1)
-        inp = self._input(x)
+            return (
+                _run_chain(self._pi_chain, self._pi_x(x)),
+                _run_chain(self._vf_chain, self._vf_x(x)).squeeze(-1),
+            )
         assert self.vf_encoder is not None and self.vf_head is not None
+        if self.slices is not None:
+            return self.actor(x), self.critic(x)
+        inp = self._input(x)
         return (
             self.pi_head(self.pi_encoder(inp)),
             self.vf_head(self.vf_encoder(inp)).squeeze(-1),

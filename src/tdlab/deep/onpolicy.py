@@ -198,7 +198,13 @@ class OnPolicyCore:
         with torch.random.fork_rng(devices=[]):
             torch.manual_seed(int(np.random.SeedSequence([self.seed, 0xAC]).generate_state(1)[0]))
             self.policy = ActorCritic(
-                packer, self.spec, arch_of(c.net_arch), c.activation, c.ortho_init
+                packer,
+                self.spec,
+                arch_of(c.net_arch),
+                c.activation,
+                c.ortho_init,
+                # A centralized critic's own columns (tdlab.marl's MAPPO sets them).
+                slices=getattr(c, "input_slices", None),
             )
         self.policy.to(self.device)
         self.gen = torch.Generator(device=self.device)

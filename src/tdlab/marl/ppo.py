@@ -1,0 +1,178 @@
+"""IPPO and MAPPO: PPO over the rows of every agent, one shared network.
+
+* ``ippo`` (independent PPO with parameter sharing; de Witt et al. 2020, "Is
+  independent learning all you need in the StarCraft multi-agent challenge?"):
+  every agent of every env copy is one row of tdlab's PPO
+  (:class:`tdlab.deep.ppo.PPO`), so a rollout is ``n_steps x copies x agents``
+  samples, one policy and one value network act and learn for all agents, and
+  the agent's one-hot id in the input lets them behave differently. Each row
+  has its own reward, end flags, GAE and value (its agent's own return).
+* ``mappo`` (Yu et al. 2022): the same actor, and a centralized critic that
+  sees the env's global ``state()`` and the agent id instead of the agent's
+  own observation (the rows carry ``[observation | id | state]``; the actor
+  reads the first two parts, the critic the last two; see
+  :class:`tdlab.deep.actor_critic.ActorCritic`'s ``slices``).
+
+Nothing of PPO is copied: the rows are a Gymnasium ``VectorEnv``
+(:class:`tdlab.marl.vector.AgentRows`) and PPO takes it as it is, with its
+update, schedules, normalizers, checkpoints and action masks (heterogeneous
+action counts are padded and masked). ``num_envs`` is the number of env
+copies and ``vectorization = "async"`` runs each copy in its own process (one
+SUMO simulation each). Steps (``total_steps``, ``agent.steps``) count agent
+transitions, ``agents x`` the env's steps (:attr:`IPPO.env_steps`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from tdlab.deep import common
+from tdlab.deep.ppo import PPO, PPOConfig
+from tdlab.errors import ConfigError
+from tdlab.marl.vector import AgentRows
+
+
+@dataclasses.dataclass
+class IPPOConfig(PPOConfig):
+    """Hyperparameters of :class:`IPPO`: PPO's (see :class:`~tdlab.deep.ppo.PPOConfig`).
+
+    ``num_envs`` counts env copies (each holding all agents); ``vectorization``
+    is "sync" (every copy in this process) or "async" (a process per copy).
+    """
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        common.check_choice("vectorization", self.vectorization, ("sync", "async"))
+        if self.rollout_workers:
+            raise ConfigError(
+                "the multi-agent PPOs collect rollouts in this process; set rollout_workers = 0 "
+                "(use vectorization = 'async' for a process per env copy)."
+            )
+
+
+@dataclasses.dataclass
+class MAPPOConfig(IPPOConfig):
+    """Hyperparameters of MAPPO: IPPO's; the critic's input is the global state and the agent id."""
+
+
+def env_factory(env: Any, copies: int) -> Callable[[], Any]:
+    """A function making the parallel env: from an id, a factory, or one instance (one copy only)."""
+    from tdlab.envs.multiagent import as_parallel, is_multiagent_id, make_parallel
+
+    if isinstance(env, str):
+        if not is_multiagent_id(env):
+            raise ConfigError(
+                f"{env!r} is not one of tdlab's multi-agent envs; pass its id, a PettingZoo "
+                f"ParallelEnv, or a function that makes one."
+            )
+        return lambda: make_parallel(env)
+    if callable(env) and not hasattr(env, "possible_agents"):
+        return lambda: as_parallel(env())
+    par = as_parallel(env)
+    if copies != 1:
+        raise ConfigError(
+            f"num_envs = {copies} copies need the env's id or a function that makes it, not one "
+            f"env instance."
+        )
+    return lambda: par
+
+
+class IPPO(PPO):
+    """PPO for a PettingZoo parallel env, one row per agent (see the module docstring).
+
+    Args:
+        env: a tdlab multi-agent id, a ``ParallelEnv`` (or AEC env) instance, or a
+            function that makes one.
+        config: the hyperparameters.
+        seed: seeds the network, the sampling, the minibatches and the env resets.
+    """
+
+    centralized = False
+
+    def __init__(self, env: Any, config: IPPOConfig, seed: int = 0, name: str = "ippo") -> None:
+        make = env_factory(env, int(config.num_envs))
+        rows = AgentRows(
+            make,
+            copies=int(config.num_envs),
+            processes=config.vectorization == "async",
+            with_state=self.centralized,
+        )
+        if self.centralized:
+            config.input_slices = (rows.actor_slice, rows.critic_slice)  # type: ignore[attr-defined]
+        self.rows = rows
+        self.agent_names = rows.agent_names
+        self.n_agents = rows.n_agents
+        self._format = rows.formatter()
+        super().__init__(rows, config, seed, name)
+
+    @property
+    def env_steps(self) -> int:
+        """Steps of the env copies (``steps / agents``)."""
+        return self.steps // self.n_agents
+
+    def act_all(
+        self,
+        observations: dict[str, Any],
+        infos: dict[str, Any] | None = None,
+        deterministic: bool = True,
+    ) -> dict[str, int]:
+        """Every present agent's action for a parallel env's observations (and infos' masks)."""
+        rows, masks = self._format(observations, infos or {})
+        out: dict[str, int] = {}
+        for i, a in enumerate(self.agent_names):
+            if a in observations:
+                mask = masks[i] if self.mask_dim is not None else None
+                out[a] = int(self.core.act(rows[i], deterministic, mask))
+        return out
+
+
+class MAPPO(IPPO):
+    """IPPO's actor with a centralized critic on the global state (Yu et al. 2022)."""
+
+    centralized = True
+
+    def __init__(self, env: Any, config: MAPPOConfig, seed: int = 0, name: str = "mappo") -> None:
+        super().__init__(env, config, seed, name)
+
+
+# ---------------------------------------------------------------------- registry hooks
+def config_class(name: str) -> type:
+    return MAPPOConfig if name == "mappo" else IPPOConfig
+
+
+def build(
+    name: str, env: Any, config: IPPOConfig, runs: int = 1, seed: int = 0, batched: Any = None
+) -> IPPO:
+    if runs != 1:
+        raise ConfigError(f"{name} learns one run at a time; use --runs 1.")
+    cls = MAPPO if name == "mappo" else IPPO
+    return cls(env, config, seed, name)  # type: ignore[arg-type]
+
+
+def evaluate(
+    agent: Any, env: Any, episodes: int = 1, seed: int = 0, deterministic: bool = True
+) -> dict[str, Any]:
+    """Run ``episodes`` episodes of a parallel env with ``agent.act_all``; per-agent and team returns.
+
+    Returns ``{"returns": (episodes, agents) array, "team": (episodes,) sums,
+    "infos": the last step's infos of each episode}``.
+    """
+    from tdlab.envs.multiagent import as_parallel
+
+    par = as_parallel(env)
+    names = list(par.possible_agents)
+    returns = np.zeros((episodes, len(names)))
+    last: list[dict[str, Any]] = []
+    for ep in range(episodes):
+        obs, infos = par.reset(seed=seed + ep)
+        while par.agents:
+            actions = agent.act_all(obs, infos, deterministic)
+            obs, rewards, _, _, infos = par.step(actions)
+            for i, a in enumerate(names):
+                returns[ep, i] += float(rewards.get(a, 0.0))
+        last.append(infos)
+    return {"returns": returns, "team": returns.sum(axis=1), "infos": last}
