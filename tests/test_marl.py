@@ -27,10 +27,12 @@ class Match(ParallelEnv):
 
     metadata = {"name": "match_v0"}
 
-    def __init__(self, horizon: int = 8, leave: bool = False, with_state: bool = True):
+    def __init__(
+        self, horizon: int = 8, leave: bool = False, with_state: bool = True, same: bool = False
+    ):
         self.render_mode = None
         self.possible_agents = ["a_0", "a_1"]
-        self.k = {"a_0": 2, "a_1": 3}
+        self.k = {"a_0": 3 if same else 2, "a_1": 3}
         self.horizon, self.leave = horizon, leave
         if with_state:
             self.state_space = spaces.Box(0, 1, (5,), np.float32)
@@ -184,3 +186,29 @@ def test_a_checkpoint_restores_the_policy():
     assert a.act_all(obs, infos) == b.act_all(obs, infos)
     for pa, pb in zip(a.policy.parameters(), b.policy.parameters(), strict=True):
         assert np.array_equal(pa.detach().numpy(), pb.detach().numpy())
+
+
+# ---------------------------------------------------------------------- iql
+def test_iql_refuses_agents_with_different_action_counts():
+    with pytest.raises(ConfigError, match="action counts differ"):
+        tdlab.make_agent("iql", Match)
+
+
+def test_iql_gives_each_agent_its_own_table_and_learns_its_mapping():
+    # Both agents see one of 3 targets; the states are numbered in order of first sight.
+    agent = tdlab.make_agent(
+        "iql", lambda: Match(same=True), seed=0, alpha=0.5, epsilon=0.2, max_states=8
+    )
+    agent.learn(total_steps=600)
+    assert agent.algo.Q.shape == (2, 8, 3)
+    assert agent.episodes.tolist() == [75, 75]  # 600 steps of 8-step episodes, per agent
+    result = evaluate(agent, Match(same=True), episodes=10, seed=50)
+    assert result["team"].mean() == 16.0
+    # unseen observations number nothing at acting time
+    assert len(agent.batch.disc[0].ids) == 3
+
+
+def test_iql_says_when_the_tables_are_full():
+    agent = tdlab.make_agent("iql", lambda: Match(same=True), max_states=2)
+    with pytest.raises(ConfigError, match="more than max_states = 2"):
+        agent.learn(total_steps=50)

@@ -271,6 +271,15 @@ register(
 
 # Multi-agent (tdlab.marl, the marl extra): PettingZoo parallel envs ----------------
 register(
+    "iql",
+    "marl",
+    "tdlab.marl.iql",
+    "build",
+    "independent tabular Q-learning, one table per agent, observations binned (Tan 1993)",
+    observations=("Box", "Discrete", "MultiDiscrete", "MultiBinary", "Dict", "Tuple"),
+    actions=("Discrete",),
+)
+register(
     "ippo",
     "marl",
     "tdlab.marl.ppo",

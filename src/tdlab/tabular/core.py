@@ -430,6 +430,9 @@ class TabularAgent:
 
     Use :func:`tdlab.make_agent` rather than building one directly.
 
+    ``batch`` (an :class:`EnvBatch`) replaces the batch made from ``env``: the
+    multi-agent learners make each agent of one env a run (:mod:`tdlab.marl.iql`).
+
     Attributes:
         batch: the env batch the runs step in.
         mdp: the env's exact model, or None.
@@ -440,12 +443,21 @@ class TabularAgent:
     """
 
     def __init__(
-        self, env: Any, algo: Algorithm, runs: int = 1, seed: int = 0, batched: bool | None = None
+        self,
+        env: Any,
+        algo: Algorithm,
+        runs: int = 1,
+        seed: int = 0,
+        batched: bool | None = None,
+        batch: EnvBatch | None = None,
     ) -> None:
         self.env = env
         self.runs = check_positive_int("runs", runs)
         self.seed = int(seed)
-        self.batch, self.mdp = make_batch(env, self.runs, self.seed, batched)
+        if batch is None:
+            self.batch, self.mdp = make_batch(env, self.runs, self.seed, batched)
+        else:  # a batch of the caller's (tdlab.marl's agents of one env as runs)
+            self.batch, self.mdp = batch, None
         self.num_states = self.batch.num_states
         self.num_actions = self.batch.num_actions
         cfg_gamma = getattr(algo.config, "gamma", None)
