@@ -55,6 +55,7 @@ def generate_grid(
     lanes: int = 2,
     left_turn_lanes: bool = True,
     speed: float = 13.89,
+    attach: str = "xy",
 ) -> Path:
     """Write a ``rows x cols`` grid of signalised junctions to ``path`` with ``netgenerate``.
 
@@ -65,6 +66,9 @@ def generate_grid(
         lanes: through lanes per approach.
         left_turn_lanes: add a dedicated left-turn lane per approach (the four-phase layout).
         speed: the speed limit in m/s (13.89 = 50 km/h).
+        attach: the boundaries roads are attached at: ``"xy"`` (all four sides), ``"x"``
+            (west and east only), ``"y"`` (south and north only); a side without them
+            has junctions with three arms instead of four.
 
     Returns:
         ``path``, as a :class:`~pathlib.Path`.
@@ -76,6 +80,8 @@ def generate_grid(
     for name, value in (("length", length), ("speed", speed)):
         if not value > 0:
             raise ConfigError(f"{name}={value!r} must be a positive number.")
+    if attach not in ("xy", "x", "y"):
+        raise ConfigError(f"attach={attach!r} is not valid; use 'xy', 'x' or 'y'.")
     path = Path(path)
     cmd = [
         sumo_binary("netgenerate"),
@@ -83,7 +89,8 @@ def generate_grid(
         "--grid.x-number", str(cols),
         "--grid.y-number", str(rows),
         "--grid.length", str(length),
-        "--grid.attach-length", str(length),
+        "--grid.x-attach-length", str(length if "x" in attach else 0),
+        "--grid.y-attach-length", str(length if "y" in attach else 0),
         # Every junction a signal; netgenerate drops the ones at the dead-end fringe by itself.
         "--default-junction-type", "traffic_light",
         "--default.lanenumber", str(lanes),

@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 
-<!-- generated on 2026-12-21T20:38:54.665401+00:00 by Eclipse SUMO netgenerate 1.28.0
+<!-- generated on 2026-12-21T20:41:08.244192+00:00 by Eclipse SUMO netgenerate 1.28.0
 <netgenerateConfiguration xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/netgenerateConfiguration.xsd">
 
     <grid_network>
@@ -8,7 +8,8 @@
         <grid.length value="200.0"/>
         <grid.x-number value="2"/>
         <grid.y-number value="2"/>
-        <grid.attach-length value="200.0"/>
+        <grid.x-attach-length value="200.0"/>
+        <grid.y-attach-length value="200.0"/>
     </grid_network>
 
     <output>
