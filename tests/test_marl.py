@@ -152,12 +152,23 @@ def test_mappos_critic_reads_the_state_and_its_actor_does_not():
     assert net.pi_encoder.torso[0].in_features == 5 and net.vf_encoder.torso[0].in_features == 7
 
 
+PG = {"num_envs": 2, "n_steps": 32, "batch_size": 64, "n_epochs": 4, "learning_rate": 3e-3}
+DQN_KW = {
+    "num_envs": 2,
+    "learning_starts": 200,
+    "exploration_fraction": 0.3,
+    "learning_rate": 3e-3,
+    "target_update_interval": 100,
+    "batch_size": 64,
+}
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("algo", ["ippo", "mappo"])
+@pytest.mark.parametrize("algo", ["ippo", "mappo", "idqn"])
 def test_the_shared_policy_learns_each_agents_own_mapping(algo):
     # Random play earns about 5.3 of 16 per episode (1/2 + 1/3 per step); both
     # agents must learn their own observation -> action map through one network.
-    kw = {"num_envs": 2, "n_steps": 32, "batch_size": 64, "n_epochs": 4, "learning_rate": 3e-3}
+    kw = DQN_KW if algo == "idqn" else PG
     agent = tdlab.make_agent(algo, Match, seed=0, **kw)
     agent.learn(total_steps=6000)
     result = evaluate(agent, Match(), episodes=20, seed=100)
@@ -212,3 +223,20 @@ def test_iql_says_when_the_tables_are_full():
     agent = tdlab.make_agent("iql", lambda: Match(same=True), max_states=2)
     with pytest.raises(ConfigError, match="more than max_states = 2"):
         agent.learn(total_steps=50)
+
+
+def test_same_step_rows_keep_the_last_steps_reward_and_final_observation():
+    venv = AgentRows(lambda: Match(horizon=2), copies=1, same_step=True)
+    venv.reset(seed=4)
+    env = Match(horizon=2)
+    env.reset(seed=4)
+    env.step({"a_0": 0, "a_1": 0})
+    last = [env.target["a_0"], env.target["a_1"]]  # the targets of the episode's last step
+    venv.step(np.zeros(2, dtype=int))
+    obs, reward, term, trunc, info = venv.step(np.array(last))
+    assert reward.tolist() == [1.0, 1.0] and trunc.all() and not term.any()
+    assert info["_final_obs"].all()
+    final = np.stack(info["final_obs"])
+    assert final.shape == (2, 5) and final[:, 3:].tolist() == [[1.0, 0.0], [0.0, 1.0]]
+    assert info["final_info"]["action_mask"].tolist() == [[True, True, False], [True] * 3]
+    venv.close()

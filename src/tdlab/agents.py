@@ -280,6 +280,15 @@ register(
     actions=("Discrete",),
 )
 register(
+    "idqn",
+    "marl",
+    "tdlab.marl.dqn",
+    "build",
+    "independent DQN with one shared Q-network, agent id as input (Tampuu et al. 2017)",
+    observations=("Box", "Discrete", "MultiDiscrete", "MultiBinary", "Dict", "Tuple"),
+    actions=("Discrete",),
+)
+register(
     "ippo",
     "marl",
     "tdlab.marl.ppo",

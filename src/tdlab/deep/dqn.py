@@ -501,6 +501,9 @@ class DQN:
 # ---------------------------------------------------------------------- helpers
 def _env_has_masks(env: Any) -> bool:
     """Whether the env reports ``info["action_mask"]`` (looked up once, on a throwaway reset)."""
+    declared = getattr(env, "has_action_masks", None)  # a vector env that says so (tdlab.marl)
+    if declared is not None:
+        return bool(declared)
     try:
         probe = common._copy_env(env)
         _, info = probe.reset(seed=0)

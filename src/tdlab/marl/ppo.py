@@ -25,7 +25,6 @@ transitions, ``agents x`` the env's steps (:attr:`IPPO.env_steps`).
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -33,7 +32,7 @@ import numpy as np
 from tdlab.deep import common
 from tdlab.deep.ppo import PPO, PPOConfig
 from tdlab.errors import ConfigError
-from tdlab.marl.vector import AgentRows
+from tdlab.marl.common import AgentRowsLearner
 
 
 @dataclasses.dataclass
@@ -59,29 +58,7 @@ class MAPPOConfig(IPPOConfig):
     """Hyperparameters of MAPPO: IPPO's; the critic's input is the global state and the agent id."""
 
 
-def env_factory(env: Any, copies: int) -> Callable[[], Any]:
-    """A function making the parallel env: from an id, a factory, or one instance (one copy only)."""
-    from tdlab.envs.multiagent import as_parallel, is_multiagent_id, make_parallel
-
-    if isinstance(env, str):
-        if not is_multiagent_id(env):
-            raise ConfigError(
-                f"{env!r} is not one of tdlab's multi-agent envs; pass its id, a PettingZoo "
-                f"ParallelEnv, or a function that makes one."
-            )
-        return lambda: make_parallel(env)
-    if callable(env) and not hasattr(env, "possible_agents"):
-        return lambda: as_parallel(env())
-    par = as_parallel(env)
-    if copies != 1:
-        raise ConfigError(
-            f"num_envs = {copies} copies need the env's id or a function that makes it, not one "
-            f"env instance."
-        )
-    return lambda: par
-
-
-class IPPO(PPO):
+class IPPO(AgentRowsLearner, PPO):
     """PPO for a PettingZoo parallel env, one row per agent (see the module docstring).
 
     Args:
@@ -94,40 +71,10 @@ class IPPO(PPO):
     centralized = False
 
     def __init__(self, env: Any, config: IPPOConfig, seed: int = 0, name: str = "ippo") -> None:
-        make = env_factory(env, int(config.num_envs))
-        rows = AgentRows(
-            make,
-            copies=int(config.num_envs),
-            processes=config.vectorization == "async",
-            with_state=self.centralized,
-        )
+        rows = self.make_rows(env, config, with_state=self.centralized, same_step=False)
         if self.centralized:
             config.input_slices = (rows.actor_slice, rows.critic_slice)  # type: ignore[attr-defined]
-        self.rows = rows
-        self.agent_names = rows.agent_names
-        self.n_agents = rows.n_agents
-        self._format = rows.formatter()
-        super().__init__(rows, config, seed, name)
-
-    @property
-    def env_steps(self) -> int:
-        """Steps of the env copies (``steps / agents``)."""
-        return self.steps // self.n_agents
-
-    def act_all(
-        self,
-        observations: dict[str, Any],
-        infos: dict[str, Any] | None = None,
-        deterministic: bool = True,
-    ) -> dict[str, int]:
-        """Every present agent's action for a parallel env's observations (and infos' masks)."""
-        rows, masks = self._format(observations, infos or {})
-        out: dict[str, int] = {}
-        for i, a in enumerate(self.agent_names):
-            if a in observations:
-                mask = masks[i] if self.mask_dim is not None else None
-                out[a] = int(self.core.act(rows[i], deterministic, mask))
-        return out
+        PPO.__init__(self, rows, config, seed, name)
 
 
 class MAPPO(IPPO):

@@ -27,7 +27,7 @@ policies honour), so a row can never pick an action its agent lacks. Only
 Gymnasium can flatten (Box, Discrete, Dict, Tuple).
 
 An agent that leaves before the episode ends (PettingZoo allows it) gets its
-end flag on the step it leaves; its row then idles until the episode ends:
+end flag and its last observation on the step it leaves; its row then idles until the episode ends:
 zero observation, reward 0, only action 0 allowed, no end flag.
 
 With ``with_state=True`` each row also carries the env's global ``state()``
@@ -184,8 +184,9 @@ class FlatAgents(gym.Env):  # type: ignore[type-arg]
         r = np.zeros(n)
         te = np.zeros(n, dtype=bool)
         tr = np.zeros(n, dtype=bool)
+        acted = self._alive.copy()  # their observations now are their last (or next) ones
         for i, a in enumerate(self.agents):
-            if not self._alive[i]:
+            if not acted[i]:
                 continue
             r[i] = float(rewards.get(a, 0.0))
             te[i] = bool(terms.get(a, False))
@@ -193,7 +194,7 @@ class FlatAgents(gym.Env):  # type: ignore[type-arg]
             if te[i] or tr[i]:
                 self._alive[i] = False
         rows, mask = self._rows(
-            {a: o for a, o in obs.items() if self._alive[self.agents.index(a)]}, infos
+            {a: o for a, o in obs.items() if acted[self.agents.index(a)]}, infos
         )
         over = not self.env.agents or not self._alive.any()
         info = {
@@ -228,12 +229,16 @@ class AgentRows(VectorEnv):  # type: ignore[type-arg]
         with_state: rows carry the global state (see :class:`FlatAgents`).
     """
 
+    #: Rows always report ``info["action_mask"]`` (learners need not probe a copy to know).
+    has_action_masks = True
+
     def __init__(
         self,
         make_env: Callable[[], Any],
         copies: int = 1,
         processes: bool = False,
         with_state: bool = False,
+        same_step: bool = False,
     ) -> None:
         if int(copies) < 1:
             raise ConfigError(f"copies must be a positive integer, got {copies!r}.")
@@ -249,7 +254,8 @@ class AgentRows(VectorEnv):  # type: ignore[type-arg]
             return FlatAgents(make_env(), with_state)
 
         fns = [one] * self.copies
-        mode = AutoresetMode.NEXT_STEP
+        mode = AutoresetMode.SAME_STEP if same_step else AutoresetMode.NEXT_STEP
+        self.same_step = bool(same_step)
         self.venv: Any = (
             gym.vector.AsyncVectorEnv(fns, autoreset_mode=mode)
             if processes
@@ -261,7 +267,7 @@ class AgentRows(VectorEnv):  # type: ignore[type-arg]
         self.single_action_space = spaces.Discrete(self.max_actions)
         self.observation_space = spaces.Box(-np.inf, np.inf, (self.num_envs, row), np.float32)
         self.action_space = spaces.MultiDiscrete([self.max_actions] * self.num_envs)
-        self.metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP}
+        self.metadata = {"autoreset_mode": mode}
 
     def _info(self, info: dict[str, Any]) -> dict[str, Any]:
         return {"action_mask": np.asarray(info["action_mask"]).reshape(self.num_envs, -1)}
@@ -269,17 +275,47 @@ class AgentRows(VectorEnv):  # type: ignore[type-arg]
     def reset(
         self, *, seed: int | list[int] | None = None, options: dict[str, Any] | None = None
     ) -> Any:
+        if isinstance(seed, (list, tuple)):  # one seed per row: each copy takes its first row's
+            if len(seed) != self.num_envs:
+                raise ConfigError(f"expected {self.num_envs} seeds (one per row), got {len(seed)}.")
+            seed = list(seed)[:: self.n_agents]
         obs, info = self.venv.reset(seed=seed, options=options)
         return obs.reshape(self.num_envs, -1), self._info(info)
 
     def step(self, actions: Any) -> Any:
         act = np.asarray(actions).reshape(self.copies, self.n_agents)
-        obs, _, _, _, info = self.venv.step(act)
-        n = self.num_envs
-        reward = np.asarray(info["agent_rewards"], dtype=np.float64).reshape(n)
-        term = np.asarray(info["agent_terminated"], dtype=bool).reshape(n)
-        trunc = np.asarray(info["agent_truncated"], dtype=bool).reshape(n)
-        return obs.reshape(n, -1), reward, term, trunc, self._info(info)
+        obs, _, done, cut, info = self.venv.step(act)
+        n, k = self.num_envs, self.n_agents
+        reward = np.array(info["agent_rewards"], dtype=np.float64)
+        term = np.array(info["agent_terminated"], dtype=bool)
+        trunc = np.array(info["agent_truncated"], dtype=bool)
+        rows = obs.reshape(n, -1)
+        out = self._info(info)
+        if not self.same_step:
+            return rows, reward.reshape(n), term.reshape(n), trunc.reshape(n), out
+        # Same-step autoreset: a copy that ended is already reset; its last step's
+        # numbers and final observations are in final_info / final_obs.
+        ended = np.asarray(done, dtype=bool) | np.asarray(cut, dtype=bool)
+        final_mask = np.zeros((n, self.max_actions), dtype=bool)
+        final_mask[:] = out["action_mask"]
+        final_obs = np.empty(n, dtype=object)
+        if ended.any():
+            fi = info["final_info"]
+            for c in np.flatnonzero(ended):
+                reward[c] = fi["agent_rewards"][c]
+                term[c] = fi["agent_terminated"][c]
+                trunc[c] = fi["agent_truncated"][c]
+                final_mask[c * k : (c + 1) * k] = fi["action_mask"][c]
+                for i in range(k):
+                    final_obs[c * k + i] = np.asarray(info["final_obs"][c][i])
+        term, trunc = term.reshape(n), trunc.reshape(n)
+        for j in np.flatnonzero(term | trunc):  # an agent that left before its copy ended
+            if final_obs[j] is None:
+                final_obs[j] = rows[j].copy()
+        out["final_obs"] = final_obs
+        out["_final_obs"] = term | trunc
+        out["final_info"] = {"action_mask": final_mask}
+        return rows, reward.reshape(n), term, trunc, out
 
     def formatter(
         self,
