@@ -12,7 +12,10 @@ Layers, lowest first (a module may import its own layer and the ones below)::
 and within them:
 
 * the agent families are independent of each other (deep imports nothing of
-  tabular, fqi nothing of run); only the registry ``tdlab.agents`` names them all;
+  tabular, fqi nothing of run); only the registry ``tdlab.agents`` names them all.
+  One family is built on others on purpose: the multi-agent learners (``marl``)
+  are tabular Q-learning and deep DQN / PPO over an env's agents, so ``marl``
+  may import ``tabular`` and ``deep`` (:data:`BUILT_ON`), and neither may import it;
 * ``mdp`` imports nothing of the other core modules (it knows nothing of envs);
 * the root package ``tdlab`` is the facade: at module level it imports only base
   and core (so ``import tdlab`` stays light), and it reaches the harness and the
@@ -64,6 +67,8 @@ RANK = {layer: i for i, layer in enumerate(LAYERS)}
 LAYER_OF = {name: layer for layer, names in LAYERS.items() for name in names}
 #: The agent families, which must not import one another (the registry is not one).
 FAMILIES = {"tabular", "bandits", "deep", "fqi", "linear", "planning", "marl"}
+#: Families built on other families (and never imported by them): reuse instead of a copy.
+BUILT_ON: dict[str, set[str]] = {"marl": {"tabular", "deep"}}
 ROOT = "tdlab"
 
 
@@ -166,6 +171,8 @@ def layer_violations(mods: dict[str, tuple[Path, bool]]) -> list[str]:
                 out.append(f"{where}: only tdlab.__main__ imports the command line")
             elif RANK[dst_layer] > RANK[src_layer]:
                 out.append(f"{where}: the {src_layer} layer imports the {dst_layer} layer above it")
+            elif src_top in FAMILIES and dst_top in BUILT_ON.get(src_top, set()):
+                continue
             elif src_top in FAMILIES and dst_layer == "agents":
                 out.append(
                     f"{where}: agent families do not import each other or the registry; "
