@@ -21,7 +21,6 @@ from tdlab.envs.traffic import SimulationDied, TrafficSignalsEnv  # noqa: E402
 from tdlab.envs.traffic.controllers import (  # noqa: E402
     CONTROLLERS,
     FixedTimeController,
-    MaxPressureController,
     RandomController,
     run_episode,
 )
@@ -82,14 +81,18 @@ def test_spaces_state_and_observation_layout():
         assert env.observation_space(a).contains(obs[a])
         assert obs[a][2 * len(j.in_lanes)] == 1.0  # green phase 0 shown at the start
     assert env.state().shape == env.state_space.shape
-    np.testing.assert_array_equal(env.state(), np.concatenate([obs[a] for a in env.possible_agents]))
+    np.testing.assert_array_equal(
+        env.state(), np.concatenate([obs[a] for a in env.possible_agents])
+    )
     for _ in range(20):
         obs, *_ = env.step({a: 0 for a in env.agents})
     counts = env.lane_counts()
     j = env.junctions["A0"]
     halting = np.array([counts[lane][1] for lane in j.in_lanes])
     cap = np.array(j.lane_lengths[: len(j.in_lanes)]) / 7.5
-    np.testing.assert_allclose(obs["A0"][: len(j.in_lanes)], np.minimum(1, halting / cap), rtol=1e-6)
+    np.testing.assert_allclose(
+        obs["A0"][: len(j.in_lanes)], np.minimum(1, halting / cap), rtol=1e-6
+    )
     env.close()
 
 
@@ -145,7 +148,9 @@ def test_render_rgb_array_shows_lights_and_queues():
 
 def test_heterogeneous_junctions_each_get_their_own_spaces(tmp_path):
     net = generate_grid(tmp_path / "t.net.xml", 2, 3, attach="y")
-    routes = write_routes(net, tmp_path / "t.rou.xml", PoissonDemand(rate=300, duration=120), seed=0)
+    routes = write_routes(
+        net, tmp_path / "t.rou.xml", PoissonDemand(rate=300, duration=120), seed=0
+    )
     env = TrafficSignalsEnv(net, routes, num_seconds=60)
     sizes = {env.observation_space(a).shape[0] for a in env.possible_agents}
     actions = {int(env.action_space(a).n) for a in env.possible_agents}
@@ -171,7 +176,9 @@ def test_metrics_of_one_vehicle_on_an_empty_net(tmp_path):
     # From the node at x=0 to the node at x=600, less the car's own 5 m (it departs with its
     # back at the start of the route and arrives when its front reaches the end).
     free_flow = (3 * BLOCK - 5.0) / SPEED
-    assert m["throughput"] == 1 and m["vehicles_in_net"] == 0 and m["vehicles_waiting_to_enter"] == 0
+    assert (
+        m["throughput"] == 1 and m["vehicles_in_net"] == 0 and m["vehicles_waiting_to_enter"] == 0
+    )
     assert abs(m["mean_trip_time"] - free_flow) <= 2.0
     assert 0.0 <= m["mean_delay"] <= 2.0  # it never brakes: SUMO's timeLoss is the rounding only
     assert m["mean_waiting_time"] == 0.0
@@ -183,8 +190,14 @@ def test_metrics_of_one_vehicle_held_at_a_red_light(tmp_path):
     env = TrafficSignalsEnv(route_file=routes, num_seconds=150, max_green=1000, yellow_time=2)
     env.reset(seed=0)
     go = {"A0": green_for(env, "A0", "left0A0_1"), "B0": green_for(env, "B0", "A0B0_1")}
-    stop = {"A0": next(p for p in range(4) if env.junctions["A0"].in_lanes.index("left0A0_1")
-                       not in env.junctions["A0"].green_lanes(p))}
+    stop = {
+        "A0": next(
+            p
+            for p in range(4)
+            if env.junctions["A0"].in_lanes.index("left0A0_1")
+            not in env.junctions["A0"].green_lanes(p)
+        )
+    }
     env.step({"A0": stop["A0"], "B0": go["B0"]})
     while env.sim_time < 60:  # red for the car until t = 60 (+ 2 s yellow for the others)
         env.step({"A0": stop["A0"], "B0": go["B0"]})
@@ -205,8 +218,20 @@ def test_metrics_of_one_vehicle_held_at_a_red_light(tmp_path):
 
 def test_episode_metrics_by_hand():
     trips = [
-        {"duration": 60.0, "timeLoss": 10.0, "departDelay": 2.0, "waitingTime": 5.0, "routeLength": 600.0},
-        {"duration": 80.0, "timeLoss": 30.0, "departDelay": 0.0, "waitingTime": 20.0, "routeLength": 600.0},
+        {
+            "duration": 60.0,
+            "timeLoss": 10.0,
+            "departDelay": 2.0,
+            "waitingTime": 5.0,
+            "routeLength": 600.0,
+        },
+        {
+            "duration": 80.0,
+            "timeLoss": 30.0,
+            "departDelay": 0.0,
+            "waitingTime": 20.0,
+            "routeLength": 600.0,
+        },
     ]
     m = episode_metrics(trips, vehicles_in_net=3, vehicles_waiting_to_enter=1)
     assert m == {
@@ -333,7 +358,9 @@ def test_a_killed_sumo_ends_the_episode_with_a_clear_error_and_no_zombie():
     env.step({a: 0 for a in env.agents})
     pid = env.sumo_pid
     os.kill(pid, signal.SIGKILL)
-    with pytest.raises(SimulationDied, match=rf"pid {pid}.*stopped during the episode.*reset\(\)") as err:
+    with pytest.raises(
+        SimulationDied, match=rf"pid {pid}.*stopped during the episode.*reset\(\)"
+    ) as err:
         for _ in range(5):
             env.step({a: 0 for a in env.agents})
     assert isinstance(err.value, TdlabError) and len(str(err.value).split(". ")) == 1
@@ -401,8 +428,11 @@ def test_a_junction_with_no_green_phase(tmp_path):
     text = net.read_text()
     start = text.index('<tlLogic id="B0"')
     end = text.index("</tlLogic>", start)
-    block = re.sub(r'state="([^"]*)"', lambda m: 'state="' + re.sub("[Gg]", "r", m.group(1)) + '"',
-                   text[start:end])
+    block = re.sub(
+        r'state="([^"]*)"',
+        lambda m: 'state="' + re.sub("[Gg]", "r", m.group(1)) + '"',
+        text[start:end],
+    )
     (tmp_path / "nogreen.net.xml").write_text(text[:start] + block + text[end:])
     with pytest.raises(ConfigError, match="traffic light 'B0' .* has no green phase") as err:
         TrafficSignalsEnv(tmp_path / "nogreen.net.xml", routes)
@@ -410,7 +440,9 @@ def test_a_junction_with_no_green_phase(tmp_path):
 
 
 def test_yellow_time_must_be_shorter_than_delta_time():
-    with pytest.raises(ConfigError, match=r"yellow_time=5 must be shorter than delta_time=5") as err:
+    with pytest.raises(
+        ConfigError, match=r"yellow_time=5 must be shorter than delta_time=5"
+    ) as err:
         TrafficSignalsEnv(yellow_time=5, delta_time=5)
     one_sentence(err)
     with pytest.raises(ConfigError, match="delta_time=-1"):
@@ -422,7 +454,9 @@ def test_yellow_time_must_be_shorter_than_delta_time():
 
 
 def test_negative_rates(tmp_path):
-    with pytest.raises(ConfigError, match=r"demand rate -5 vehicles/hour for every entry is invalid") as err:
+    with pytest.raises(
+        ConfigError, match=r"demand rate -5 vehicles/hour for every entry is invalid"
+    ) as err:
         PoissonDemand(rate=-5)
     one_sentence(err)
     with pytest.raises(ConfigError, match="for left0A0 is invalid"):
@@ -445,10 +479,30 @@ def test_bad_actions():
 
 def test_sumo_missing(monkeypatch):
     monkeypatch.setitem(sys.modules, "sumo", None)  # "import sumo" now raises ImportError
-    with pytest.raises(ConfigError, match=r"SUMO is not installed.*pip install 'tdlab\[marl\]'") as err:
+    with pytest.raises(
+        ConfigError, match=r"SUMO is not installed.*pip install 'tdlab\[marl\]'"
+    ) as err:
         sumo_home()
     one_sentence(err)
     with pytest.raises(ConfigError, match="SUMO is not installed"):
         Simulation(["-n", "x"], backend="traci")
     with pytest.raises(ConfigError, match="SUMO is not installed"):
         generate_grid("/tmp/never.net.xml", 2)
+    with pytest.raises(ConfigError, match="SUMO is not installed"):
+        TrafficSignalsEnv()
+
+
+def test_routes_that_do_not_fit_the_net(tmp_path):
+    bad = tmp_path / "bad.rou.xml"
+    bad.write_text(
+        '<routes><vehicle id="v" depart="0"><route edges="nope A0B0"/></vehicle></routes>'
+    )
+    for backend in ("libsumo", "traci"):
+        env = TrafficSignalsEnv(route_file=bad, backend=backend)
+        with pytest.raises(
+            ConfigError, match="SUMO could not run .* The edge 'nope' .* is not known"
+        ) as err:
+            env.reset(seed=0)
+        one_sentence(err)
+        assert env.sumo_pid is None
+        env.close()

@@ -95,7 +95,9 @@ class MaxPressureController:
             diff = [counts[j.in_lanes[i]][0] - counts[j.out_lanes[o]][0] for i, o in j.links]
 
             def pressure(p: int, j: Any = j, diff: list[int] = diff) -> float:
-                return float(sum(d for d, c in zip(diff, j.green_states[p], strict=False) if c in "Gg"))
+                return float(
+                    sum(d for d, c in zip(diff, j.green_states[p], strict=False) if c in "Gg")
+                )
 
             actions[a] = _best(j, pressure)
         return actions

@@ -57,25 +57,44 @@ class PoissonDemand:
     peak_time: float | None = None
     peak_width: float | None = None
     vtype: Mapping[str, Any] = field(
-        default_factory=lambda: {"accel": 2.6, "decel": 4.5, "sigma": 0.5, "length": 5.0, "minGap": 2.5}
+        default_factory=lambda: {
+            "accel": 2.6,
+            "decel": 4.5,
+            "sigma": 0.5,
+            "length": 5.0,
+            "minGap": 2.5,
+        }
     )
 
     def __post_init__(self) -> None:
-        rates = self.rate.items() if isinstance(self.rate, Mapping) else [("every entry", self.rate)]
+        rates = (
+            self.rate.items() if isinstance(self.rate, Mapping) else [("every entry", self.rate)]
+        )
         for where, r in rates:
-            if not isinstance(r, (int, float)) or isinstance(r, bool) or not math.isfinite(r) or r < 0:
+            if (
+                not isinstance(r, (int, float))
+                or isinstance(r, bool)
+                or not math.isfinite(r)
+                or r < 0
+            ):
                 raise ConfigError(
                     f"demand rate {r!r} vehicles/hour for {where} is invalid; rates must be finite "
                     "numbers >= 0 (0 turns an entry off)."
                 )
         if not self.duration > 0:
-            raise ConfigError(f"demand duration={self.duration!r} must be a positive number of seconds.")
+            raise ConfigError(
+                f"demand duration={self.duration!r} must be a positive number of seconds."
+            )
         if self.profile not in PROFILES:
-            raise ConfigError(f"demand profile={self.profile!r} is not known; use one of {', '.join(PROFILES)}.")
+            raise ConfigError(
+                f"demand profile={self.profile!r} is not known; use one of {', '.join(PROFILES)}."
+            )
         if not self.peak_factor >= 1:
             raise ConfigError(f"peak_factor={self.peak_factor!r} must be >= 1 (1 means no peak).")
         if self.peak_width is not None and not self.peak_width > 0:
-            raise ConfigError(f"peak_width={self.peak_width!r} must be a positive number of seconds.")
+            raise ConfigError(
+                f"peak_width={self.peak_width!r} must be a positive number of seconds."
+            )
 
     def multiplier(self, t: np.ndarray) -> np.ndarray:
         """The rate multiplier ``m(t)`` at times ``t`` (seconds); all ones for the flat profile."""
@@ -160,7 +179,9 @@ def write_routes(
             continue
         times = demand.departures(rates[entry.getID()], rng)
         picks = rng.integers(len(reachable), size=len(times))
-        vehicles += [(float(t), entry.getID(), reachable[k]) for t, k in zip(times, picks, strict=True)]
+        vehicles += [
+            (float(t), entry.getID(), reachable[k]) for t, k in zip(times, picks, strict=True)
+        ]
     vehicles.sort(key=lambda v: v[0])
 
     root = ET.Element("routes")

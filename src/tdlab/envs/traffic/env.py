@@ -75,8 +75,15 @@ from pettingzoo import ParallelEnv
 
 from tdlab.envs.traffic.demand import PoissonDemand, write_routes
 from tdlab.envs.traffic.metrics import episode_metrics, read_tripinfo
-from tdlab.envs.traffic.nets import SHIPPED, Junction, check_routes, read_junctions, read_net, shipped_net
-from tdlab.envs.traffic.sumo import BACKENDS, Simulation, SimulationDied, import_traci
+from tdlab.envs.traffic.nets import (
+    SHIPPED,
+    Junction,
+    check_routes,
+    read_junctions,
+    read_net,
+    shipped_net,
+)
+from tdlab.envs.traffic.sumo import BACKENDS, Simulation, SimulationDied, import_traci, sumo_home
 from tdlab.errors import ConfigError, TdlabError
 
 REWARDS = ("wait", "queue", "pressure")
@@ -89,7 +96,9 @@ def _number(name: str, value: Any, low: float, *, strict: bool) -> float:
     ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
     if not ok or (value <= low if strict else value < low):
         rel = ">" if strict else ">="
-        raise ConfigError(f"{name}={value!r} is invalid; it must be a number of seconds {rel} {low:g}.")
+        raise ConfigError(
+            f"{name}={value!r} is invalid; it must be a number of seconds {rel} {low:g}."
+        )
     return float(value)
 
 
@@ -153,20 +162,29 @@ class TrafficSignalsEnv(ParallelEnv):
             raise ConfigError(f"reward={reward!r} is not known; use one of {', '.join(REWARDS)}.")
         self.reward = reward
         if backend not in BACKENDS:
-            raise ConfigError(f"backend={backend!r} is not a SUMO backend; use one of {', '.join(BACKENDS)}.")
+            raise ConfigError(
+                f"backend={backend!r} is not a SUMO backend; use one of {', '.join(BACKENDS)}."
+            )
         self.backend = backend
         if render_mode not in (None, *self.metadata["render_modes"]):
-            raise ConfigError(f"render_mode={render_mode!r} is not supported; use None or 'rgb_array'.")
+            raise ConfigError(
+                f"render_mode={render_mode!r} is not supported; use None or 'rgb_array'."
+            )
         self.render_mode = render_mode
         self.sumo_args = [str(a) for a in sumo_args]
 
         # ---- net, routes, demand
+        sumo_home()  # SUMO missing: one sentence before anything else needs it
         if isinstance(demand, Mapping):
             demand = PoissonDemand(**demand)
         if demand is not None and not isinstance(demand, PoissonDemand):
-            raise ConfigError(f"demand must be a PoissonDemand or a dict of its fields, got {type(demand).__name__}.")
+            raise ConfigError(
+                f"demand must be a PoissonDemand or a dict of its fields, got {type(demand).__name__}."
+            )
         if demand is not None and route_file is not None:
-            raise ConfigError("pass route_file= or demand=, not both: demand= writes each episode's routes itself.")
+            raise ConfigError(
+                "pass route_file= or demand=, not both: demand= writes each episode's routes itself."
+            )
         if net_file is None or (isinstance(net_file, str) and net_file in SHIPPED):
             shipped, shipped_routes = shipped_net(net_file or "grid2x2")
             net_file = shipped
@@ -203,15 +221,21 @@ class TrafficSignalsEnv(ParallelEnv):
                     lanes.append(lane)
         self._lanes = lanes
         index = {lane: i for i, lane in enumerate(lanes)}
-        self._in_idx = {a: np.array([index[x] for x in j.in_lanes]) for a, j in self._junctions.items()}
-        self._out_idx = {a: np.array([index[x] for x in j.out_lanes]) for a, j in self._junctions.items()}
+        self._in_idx = {
+            a: np.array([index[x] for x in j.in_lanes]) for a, j in self._junctions.items()
+        }
+        self._out_idx = {
+            a: np.array([index[x] for x in j.out_lanes]) for a, j in self._junctions.items()
+        }
         self._capacity = {
             a: np.maximum(1.0, np.array(j.lane_lengths[: len(j.in_lanes)]) / VEHICLE_SPACE)
             for a, j in self._junctions.items()
         }
         # link k of junction a: (global in-lane index, global out-lane index)
         self._link_idx = {
-            a: np.array([(self._in_idx[a][i], self._out_idx[a][o]) for i, o in j.links]).reshape(-1, 2)
+            a: np.array([(self._in_idx[a][i], self._out_idx[a][o]) for i, o in j.links]).reshape(
+                -1, 2
+            )
             for a, j in self._junctions.items()
         }
 
@@ -298,7 +322,9 @@ class TrafficSignalsEnv(ParallelEnv):
         tmp = Path(self._tmpdir())
         route_file = self.route_file
         if self.demand is not None:
-            route_file = write_routes(self.net_file, tmp / "episode.rou.xml", self.demand, seed=episode_seed)
+            route_file = write_routes(
+                self.net_file, tmp / "episode.rou.xml", self.demand, seed=episode_seed
+            )
         tripinfo = tmp / "tripinfo.xml"
         tripinfo.unlink(missing_ok=True)
         errors = tmp / "sumo-errors.log"
@@ -315,10 +341,31 @@ class TrafficSignalsEnv(ParallelEnv):
             "--step-length", "1",
             *self.sumo_args,
         ]  # fmt: skip
-        self._sim = Simulation(args, backend=self.backend, error_log=str(errors))
+        try:
+            self._start(args, str(errors))
+        except SimulationDied as e:
+            self._close_sim()
+            raise ConfigError(
+                f"SUMO could not run net_file {str(self.net_file)!r} with route_file {str(route_file)!r}: "
+                f"{e.reason}; check that the routes use the net's edges."
+            ) from None
+        self.agents = list(self.possible_agents)
+        self._read_counts()
+        self._last_wait = {a: self._total_wait(a) for a in self.agents}
+        self._obs = {a: self._observe(a) for a in self.agents}
+        self._metrics = {}
+        return {a: o.copy() for a, o in self._obs.items()}, {a: {} for a in self.agents}
+
+    def _start(self, args: list[str], error_log: str) -> None:
+        """Start SUMO, subscribe to the lanes and show every junction's first green."""
+        self._sim = Simulation(args, backend=self.backend, error_log=error_log)
         tc = import_traci().constants
         api = self._sim.api
-        variables = [tc.LAST_STEP_VEHICLE_NUMBER, tc.LAST_STEP_VEHICLE_HALTING_NUMBER, tc.VAR_WAITING_TIME]
+        variables = [
+            tc.LAST_STEP_VEHICLE_NUMBER,
+            tc.LAST_STEP_VEHICLE_HALTING_NUMBER,
+            tc.VAR_WAITING_TIME,
+        ]
         for lane in self._lanes:
             self._sim.call(api.lane.subscribe, lane, variables)
         self._vars = variables
@@ -327,16 +374,12 @@ class TrafficSignalsEnv(ParallelEnv):
             self._green[a] = 0
             self._green_since[a] = 0.0
             self._sim.call(api.trafficlight.setRedYellowGreenState, a, j.green_states[0])
-        self.agents = list(self.possible_agents)
-        self._read_counts()
-        self._last_wait = {a: self._total_wait(a) for a in self.agents}
-        self._obs = {a: self._observe(a) for a in self.agents}
-        self._metrics = {}
-        return {a: o.copy() for a, o in self._obs.items()}, {a: {} for a in self.agents}
 
     def step(self, actions: Mapping[str, Any]) -> tuple[dict, dict, dict, dict, dict]:
         if not self.agents or self._sim is None:
-            raise TdlabError("step() was called after the episode ended; call reset() to start a new one.")
+            raise TdlabError(
+                "step() was called after the episode ended; call reset() to start a new one."
+            )
         try:
             return self._step(actions)
         except SimulationDied:
@@ -367,7 +410,9 @@ class TrafficSignalsEnv(ParallelEnv):
                 sim.call(api.trafficlight.setRedYellowGreenState, a, yellow)
             sim.step(t0 + self.yellow_time)
         for a, want in switches.items():
-            sim.call(api.trafficlight.setRedYellowGreenState, a, self._junctions[a].green_states[want])
+            sim.call(
+                api.trafficlight.setRedYellowGreenState, a, self._junctions[a].green_states[want]
+            )
             self._green[a] = want
             self._green_since[a] = t0 + self.yellow_time
         sim.step(t0 + self.delta_time)

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from tdlab.envs.traffic.sumo import sumo_binary, sumo_home
+from tdlab.envs.traffic.sumo import INSTALL_HINT, sumo_binary, sumo_home
 from tdlab.errors import ConfigError
 
 DATA = Path(__file__).resolve().parent / "data"
@@ -76,7 +76,9 @@ def generate_grid(
     cols = rows if cols is None else cols
     for name, value in (("rows", rows), ("cols", cols), ("lanes", lanes)):
         if not isinstance(value, int) or isinstance(value, bool) or value < 1:
-            raise ConfigError(f"{name}={value!r} is not a valid grid size; use a whole number >= 1.")
+            raise ConfigError(
+                f"{name}={value!r} is not a valid grid size; use a whole number >= 1."
+            )
     for name, value in (("length", length), ("speed", speed)):
         if not value > 0:
             raise ConfigError(f"{name}={value!r} must be a positive number.")
@@ -105,7 +107,9 @@ def generate_grid(
     done = subprocess.run(cmd, capture_output=True, text=True, env=_env())
     if done.returncode != 0 or not path.exists():
         why = (done.stderr or done.stdout).strip().splitlines()
-        raise ConfigError(f"netgenerate could not write {path}: {why[-1] if why else 'no message'}.")
+        raise ConfigError(
+            f"netgenerate could not write {path}: {why[-1] if why else 'no message'}."
+        )
     return path
 
 
@@ -152,7 +156,11 @@ class Junction:
     def green_lanes(self, phase: int) -> tuple[int, ...]:
         """Indices into ``in_lanes`` with at least one green link in green phase ``phase``."""
         state = self.green_states[phase]
-        return tuple(sorted({self.links[k][0] for k, c in enumerate(state) if c in "Gg" and k < len(self.links)}))
+        return tuple(
+            sorted(
+                {self.links[k][0] for k, c in enumerate(state) if c in "Gg" and k < len(self.links)}
+            )
+        )
 
 
 def _is_green(state: str) -> bool:
@@ -161,7 +169,11 @@ def _is_green(state: str) -> bool:
 
 def read_net(net_file: str | Path) -> Any:
     """The sumolib net of ``net_file`` (with its signal programs), or one ConfigError sentence."""
-    import sumolib
+    sumo_home()
+    try:
+        import sumolib
+    except ImportError as e:
+        raise ConfigError(f"SUMO's sumolib cannot be imported ({e}); {INSTALL_HINT}.") from None
 
     path = check_file(net_file, "net_file", ".net.xml")
     try:
@@ -255,7 +267,9 @@ def check_file(path: str | Path, what: str, suffix: str) -> Path:
     p = Path(path)
     if not p.is_file():
         where = "is a folder" if p.is_dir() else "does not exist"
-        raise ConfigError(f"{what} {str(path)!r} {where}; pass the path of an existing SUMO {suffix} file.")
+        raise ConfigError(
+            f"{what} {str(path)!r} {where}; pass the path of an existing SUMO {suffix} file."
+        )
     return p
 
 

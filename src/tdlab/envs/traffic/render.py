@@ -44,7 +44,9 @@ def _back_along(shape: list[tuple[float, float]], distance: float) -> list[tuple
 class NetDrawing:
     """Draws one net repeatedly (the background is built once)."""
 
-    def __init__(self, net: Any, junctions: dict[str, Junction], size: float = 6.0, dpi: int = 80) -> None:
+    def __init__(
+        self, net: Any, junctions: dict[str, Junction], size: float = 6.0, dpi: int = 80
+    ) -> None:
         import matplotlib
 
         matplotlib.use("Agg", force=False)

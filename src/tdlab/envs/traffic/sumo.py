@@ -45,13 +45,22 @@ from typing import Any
 from tdlab.errors import ConfigError, TdlabError
 
 #: The one-sentence fix named by every "SUMO is missing" error.
-INSTALL_HINT = "install it with pip install 'tdlab[marl]' (the eclipse-sumo, libsumo and traci wheels)"
+INSTALL_HINT = (
+    "install it with pip install 'tdlab[marl]' (the eclipse-sumo, libsumo and traci wheels)"
+)
 
 BACKENDS = ("auto", "libsumo", "traci")
 
 
 class SimulationDied(TdlabError, RuntimeError):
-    """The SUMO simulation behind an env stopped answering (its process died or SUMO failed)."""
+    """The SUMO simulation behind an env stopped answering (its process died or SUMO failed).
+
+    ``reason`` holds SUMO's own message (or the connection error), without the advice around it.
+    """
+
+    def __init__(self, message: str, reason: str = "") -> None:
+        super().__init__(message)
+        self.reason = reason
 
 
 def sumo_home() -> Path:
@@ -160,10 +169,14 @@ class Simulation:
             when SUMO fails to start or dies.
     """
 
-    def __init__(self, args: list[str], backend: str = "auto", error_log: str | None = None) -> None:
+    def __init__(
+        self, args: list[str], backend: str = "auto", error_log: str | None = None
+    ) -> None:
         global _libsumo_owner
         if backend not in BACKENDS:
-            raise ConfigError(f"backend={backend!r} is not a SUMO backend; use one of {', '.join(BACKENDS)}.")
+            raise ConfigError(
+                f"backend={backend!r} is not a SUMO backend; use one of {', '.join(BACKENDS)}."
+            )
         if backend == "libsumo" and libsumo_in_use():
             raise ConfigError(
                 "backend='libsumo' but another simulation of this process already runs on libsumo "
@@ -180,10 +193,14 @@ class Simulation:
             args = [*args, "--error-log", error_log]
         if backend == "libsumo":
             libsumo = import_libsumo()
+            if libsumo.simulation.isLoaded():  # left running by an env dropped without close()
+                with contextlib.suppress(Exception):
+                    libsumo.close()
             try:
                 libsumo.start([sumo_binary("sumo"), *args])
             except libsumo.TraCIException as e:
-                raise SimulationDied(f"SUMO could not start: {self._why(e)}.") from None
+                why = self._why(e)
+                raise SimulationDied(f"SUMO could not start: {why}.", why) from None
             self.api = libsumo
             _libsumo_owner = weakref.ref(self)
         else:
@@ -210,8 +227,9 @@ class Simulation:
                 if self._proc.poll() is not None or time.monotonic() > deadline:
                     code = self._proc.poll()
                     self._kill()
+                    why = self._why(None)
                     raise SimulationDied(
-                        f"SUMO could not start (exit status {code}): {self._why(None)}."
+                        f"SUMO could not start (exit status {code}): {why}.", why
                     ) from None
                 time.sleep(0.02)
 
@@ -230,28 +248,37 @@ class Simulation:
         traci = import_traci()
         errors: list[type[BaseException]] = [traci.exceptions.FatalTraCIError, OSError]
         if self.backend == "libsumo":
-            errors += [self.api.TraCIException, self.api.FatalTraCIError]
+            errors.append(self.api.FatalTraCIError)
         return tuple(errors)
 
-    def call(self, fn: Any, *args: Any) -> Any:
-        """``fn(*args)`` with a dead or failed SUMO turned into :class:`SimulationDied`."""
+    def call(self, fn: Any, *args: Any, stepping: bool = False) -> Any:
+        """``fn(*args)`` with a dead or failed SUMO turned into :class:`SimulationDied`.
+
+        ``stepping``: ``fn`` advances the clock, so any SUMO error in it (libsumo
+        raises TraCIException for a simulation error) ends the simulation too.
+        """
         if self.api is None:
             raise SimulationDied("the SUMO simulation is closed; call reset() to start a new one.")
+        errors = self._dead_errors()
+        if stepping and self.backend == "libsumo":
+            errors = (*errors, self.api.TraCIException)
         try:
             return fn(*args)
-        except self._dead_errors() as e:
+        except errors as e:
             pid = f" (pid {self._proc.pid})" if self._proc is not None else ""
             status = self._proc.poll() if self._proc is not None else None
             exited = f", exit status {status}" if status is not None else ""
             self.close()
+            why = self._why(e)
             raise SimulationDied(
-                f"the SUMO simulation{pid}{exited} stopped during the episode: {self._why(e)}; "
-                "the episode ends here, and reset() starts a fresh simulation."
+                f"the SUMO simulation{pid}{exited} stopped during the episode: {why}; "
+                "the episode ends here, and reset() starts a fresh simulation.",
+                why,
             ) from None
 
     def step(self, until: float) -> None:
         """Advance the simulation to simulated second ``until``."""
-        self.call(self.api.simulationStep, until)
+        self.call(self.api.simulationStep, until, stepping=True)
 
     def close(self) -> None:
         """Stop the simulation (flushing SUMO's outputs) and reap its process; safe to call twice."""
@@ -279,11 +306,28 @@ class Simulation:
             self._finalizer.detach()
 
     def _why(self, err: BaseException | None) -> str:
-        """The reason to quote: SUMO's last error-log line, else the exception's text."""
+        """The reason to quote: SUMO's errors from its error log, else the exception's text, on one line."""
+        text = ""
         if self._error_log and os.path.exists(self._error_log):
             with open(self._error_log, encoding="utf-8", errors="replace") as f:
-                lines = [ln.strip() for ln in f if ln.strip()]
-            if lines:
-                return lines[-1].removeprefix("Error: ").rstrip(".")
-        text = str(err).strip() if err is not None else ""
+                text = _errors_of(f.read())
+        if not text and err is not None:
+            text = "; ".join(ln.strip().rstrip(".") for ln in str(err).splitlines() if ln.strip())
         return (text or (type(err).__name__ if err is not None else "no error message")).rstrip(".")
+
+
+def _errors_of(log: str) -> str:
+    """SUMO's error messages in ``log`` ("Error: ..." and its indented continuation lines), on one line."""
+    parts: list[str] = []
+    taking = False
+    for line in log.splitlines():
+        if line.startswith("Error: "):
+            parts.append(line.removeprefix("Error: ").strip())
+            taking = True
+        elif taking and line.startswith((" ", "\t")) and line.strip():
+            parts.append(line.strip())
+        else:
+            taking = False
+    if not parts and log.strip() and not log.strip().startswith("Quitting"):
+        parts = [" ".join(log.split())]
+    return "; ".join(p.rstrip(".") for p in parts)
