@@ -70,6 +70,21 @@ def test_seed_test_on_the_2x2_grid_across_libsumo_and_traci():
     parallel_seed_test(lambda: short_env(num_seconds=200), num_cycles=100)
 
 
+def test_the_registry_id_and_the_shipped_4x4_grid():
+    from tdlab.envs.multiagent import make_parallel
+
+    env = make_parallel("tdlab/TrafficSignals-v0", net_file="grid4x4", num_seconds=30)
+    assert isinstance(env, TrafficSignalsEnv) and len(env.possible_agents) == 16
+    obs, _ = env.reset(seed=0)
+    while env.agents:
+        *_, infos = env.step({})
+    assert set(infos[env.possible_agents[0]]["metrics"]) == {
+        "mean_delay", "mean_waiting_time", "mean_trip_time", "throughput",
+        "vehicles_in_net", "vehicles_waiting_to_enter",
+    }  # fmt: skip
+    env.close()
+
+
 def test_spaces_state_and_observation_layout():
     env = short_env()
     obs, infos = env.reset(seed=3)

@@ -127,9 +127,16 @@ def entries_and_exits(net: Any) -> tuple[list[Any], list[Any]]:
 
 
 def write_routes(
-    net_file: str | Path, route_file: str | Path, demand: PoissonDemand | None = None, seed: int = 0
+    net_file: str | Path,
+    route_file: str | Path,
+    demand: PoissonDemand | None = None,
+    seed: int = 0,
+    *,
+    net: Any = None,
 ) -> Path:
     """Draw ``demand`` on the net of ``net_file`` with ``seed`` and write it to ``route_file``.
+
+    ``net``: the net of ``net_file`` already read by sumolib (saves reading it again).
 
     Returns:
         ``route_file``, as a :class:`~pathlib.Path`.
@@ -141,7 +148,7 @@ def write_routes(
     from tdlab.envs.traffic.nets import read_net
 
     demand = PoissonDemand() if demand is None else demand
-    net = read_net(net_file)
+    net = read_net(net_file) if net is None else net
     entries, exits = entries_and_exits(net)
     if not entries or not exits:
         raise ConfigError(
@@ -210,8 +217,8 @@ def write_routes(
         f"<!-- tdlab Poisson demand: seed {seed}, {len(vehicles)} vehicles, rate {dict(sorted(rates.items()))} "
         f"veh/h, duration {demand.duration:g} s, profile {demand.profile} -->\n"
     )
-    with open(route_file, "w", encoding="utf-8") as f:
-        f.write('<?xml version="1.0" encoding="UTF-8"?>\n' + comment)
-        f.write(ET.tostring(root, encoding="unicode"))
-        f.write("\n")
+    with open(route_file, "w", encoding="utf-8") as out:
+        out.write('<?xml version="1.0" encoding="UTF-8"?>\n' + comment)
+        out.write(ET.tostring(root, encoding="unicode"))
+        out.write("\n")
     return route_file

@@ -166,7 +166,7 @@ class TrafficSignalsEnv(ParallelEnv):
                 f"backend={backend!r} is not a SUMO backend; use one of {', '.join(BACKENDS)}."
             )
         self.backend = backend
-        if render_mode not in (None, *self.metadata["render_modes"]):
+        if render_mode not in (None, "rgb_array"):
             raise ConfigError(
                 f"render_mode={render_mode!r} is not supported; use None or 'rgb_array'."
             )
@@ -323,7 +323,11 @@ class TrafficSignalsEnv(ParallelEnv):
         route_file = self.route_file
         if self.demand is not None:
             route_file = write_routes(
-                self.net_file, tmp / "episode.rou.xml", self.demand, seed=episode_seed
+                self.net_file,
+                tmp / "episode.rou.xml",
+                self.demand,
+                seed=episode_seed,
+                net=self._net,
             )
         tripinfo = tmp / "tripinfo.xml"
         tripinfo.unlink(missing_ok=True)

@@ -79,9 +79,9 @@ def generate_grid(
             raise ConfigError(
                 f"{name}={value!r} is not a valid grid size; use a whole number >= 1."
             )
-    for name, value in (("length", length), ("speed", speed)):
-        if not value > 0:
-            raise ConfigError(f"{name}={value!r} must be a positive number.")
+    for name, number in (("length", length), ("speed", speed)):
+        if not number > 0:
+            raise ConfigError(f"{name}={number!r} must be a positive number.")
     if attach not in ("xy", "x", "y"):
         raise ConfigError(f"attach={attach!r} is not valid; use 'xy', 'x' or 'y'.")
     path = Path(path)

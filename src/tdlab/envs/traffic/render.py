@@ -56,7 +56,7 @@ class NetDrawing:
 
         self._LineCollection = LineCollection
         self.fig = Figure(figsize=(size, size), dpi=dpi)
-        FigureCanvasAgg(self.fig)
+        self._canvas = FigureCanvasAgg(self.fig)
         self.ax = self.fig.add_axes((0.02, 0.02, 0.96, 0.92))
         self.ax.set_aspect("equal")
         self.ax.set_axis_off()
@@ -102,8 +102,8 @@ class NetDrawing:
             xy = np.asarray(points)
             self._artists.append(self.ax.scatter(xy[:, 0], xy[:, 1], s=12, c=colours, zorder=3))
         self._title.set_text(title)
-        self.fig.canvas.draw()
-        rgba = np.asarray(self.fig.canvas.buffer_rgba())
+        self._canvas.draw()
+        rgba = np.asarray(self._canvas.buffer_rgba())
         return np.ascontiguousarray(rgba[:, :, :3])
 
     def close(self) -> None:
