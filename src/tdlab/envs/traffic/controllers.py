@@ -92,11 +92,14 @@ class MaxPressureController:
         actions = {}
         for a in env.agents:
             j = env.junctions[a]
-            diff = [counts[j.in_lanes[i]][0] - counts[j.out_lanes[o]][0] for i, o in j.links]
+            state_len = len(j.green_states[0])
+            links = [(k, i, o) for k, i, o in j.links if k < state_len]
+            diff = [counts[j.in_lanes[i]][0] - counts[j.out_lanes[o]][0] for _, i, o in links]
 
-            def pressure(p: int, j: Any = j, diff: list[int] = diff) -> float:
+            def pressure(p: int, j: Any = j, links: list = links, diff: list = diff) -> float:
+                state = j.green_states[p]
                 return float(
-                    sum(d for d, c in zip(diff, j.green_states[p], strict=False) if c in "Gg")
+                    sum(d for (k, _, _), d in zip(links, diff, strict=True) if state[k] in "Gg")
                 )
 
             actions[a] = _best(j, pressure)

@@ -231,9 +231,9 @@ class TrafficSignalsEnv(ParallelEnv):
             a: np.maximum(1.0, np.array(j.lane_lengths[: len(j.in_lanes)]) / VEHICLE_SPACE)
             for a, j in self._junctions.items()
         }
-        # link k of junction a: (global in-lane index, global out-lane index)
+        # the controlled connections of junction a: (global in-lane index, global out-lane index)
         self._link_idx = {
-            a: np.array([(self._in_idx[a][i], self._out_idx[a][o]) for i, o in j.links]).reshape(
+            a: np.array([(self._in_idx[a][i], self._out_idx[a][o]) for _, i, o in j.links]).reshape(
                 -1, 2
             )
             for a, j in self._junctions.items()

@@ -132,7 +132,10 @@ class Junction:
             green with its own duration plus that of the transition phases after it.
         in_lanes: the incoming lanes the signal controls, in link order, each once.
         out_lanes: the lanes the controlled links lead to, each once.
-        links: per link index, ``(index into in_lanes, index into out_lanes)``.
+        links: every controlled connection as ``(link index, index into in_lanes, index
+            into out_lanes)``, sorted; the link index is the position of its light in a
+            signal string (a light may control several connections, and an index no
+            connection uses is simply absent).
         lane_lengths: length in metres of each lane in ``in_lanes + out_lanes``.
     """
 
@@ -141,7 +144,7 @@ class Junction:
     cycle: tuple[tuple[int, float], ...]
     in_lanes: tuple[str, ...]
     out_lanes: tuple[str, ...]
-    links: tuple[tuple[int, int], ...]
+    links: tuple[tuple[int, int, int], ...]
     lane_lengths: tuple[float, ...]
 
     @property
@@ -156,11 +159,7 @@ class Junction:
     def green_lanes(self, phase: int) -> tuple[int, ...]:
         """Indices into ``in_lanes`` with at least one green link in green phase ``phase``."""
         state = self.green_states[phase]
-        return tuple(
-            sorted(
-                {self.links[k][0] for k, c in enumerate(state) if c in "Gg" and k < len(self.links)}
-            )
-        )
+        return tuple(sorted({i for k, i, _ in self.links if k < len(state) and state[k] in "Gg"}))
 
 
 def _is_green(state: str) -> bool:
@@ -228,21 +227,18 @@ def read_junctions(net: Any, net_file: str | Path = "the net") -> list[Junction]
                     break
                 lead += duration
             cycle[-1][1] += lead
-        num_links = max(c[2] for c in connections) + 1
         in_lanes: list[str] = []
         out_lanes: list[str] = []
         lengths: dict[str, float] = {}
-        link_lanes: dict[int, tuple[str, str]] = {}
-        for in_lane, out_lane, index in sorted(connections, key=lambda c: c[2]):
-            link_lanes.setdefault(index, (in_lane.getID(), out_lane.getID()))
+        for in_lane, out_lane, _ in sorted(connections, key=lambda c: c[2]):
             for lane, bucket in ((in_lane, in_lanes), (out_lane, out_lanes)):
                 if lane.getID() not in bucket:
                     bucket.append(lane.getID())
                     lengths[lane.getID()] = float(lane.getLength())
-        links = []
-        for k in range(num_links):
-            src, dst = link_lanes.get(k, link_lanes[min(link_lanes)])
-            links.append((in_lanes.index(src), out_lanes.index(dst)))
+        links = sorted(
+            (int(k), in_lanes.index(i.getID()), out_lanes.index(o.getID()))
+            for i, o, k in connections
+        )
         junctions.append(
             Junction(
                 id=tls.getID(),

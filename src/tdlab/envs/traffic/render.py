@@ -83,7 +83,7 @@ class NetDrawing:
         for a, j in self._junctions.items():
             state = states[a]
             best: dict[int, str] = {}  # per in-lane: its most permissive light
-            for k, (i, _) in enumerate(j.links):
+            for k, i, _ in j.links:
                 c = state[k] if k < len(state) else "r"
                 if i not in best or _rank(c) < _rank(best[i]):
                     best[i] = c
