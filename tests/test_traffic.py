@@ -65,6 +65,16 @@ def test_parallel_api_test_on_the_2x2_grid():
     env.close()
 
 
+def test_aec_api_through_pettingzoos_converter():
+    from pettingzoo.test import api_test
+    from pettingzoo.utils.conversions import parallel_to_aec
+
+    env = parallel_to_aec(short_env(num_seconds=60))
+    with pytest.warns(UserWarning, match="named in the format"):  # SUMO's ids, not player_0
+        api_test(env, num_cycles=20)
+    env.close()
+
+
 def test_seed_test_on_the_2x2_grid_across_libsumo_and_traci():
     # Both envs live in one process: the first takes libsumo, the second falls back to TraCI.
     parallel_seed_test(lambda: short_env(num_seconds=200), num_cycles=100)
