@@ -15,6 +15,23 @@ cell is the median of ``--repeats`` runs.
 Run: ``python benchmarks/traffic_throughput.py [--seconds 900] [--rate 300]
 [--procs 2] [--repeats 1] [--sizes 2 4 8]``; also prints the wall time of one
 simulated hour of the shipped 2x2 grid through each backend.
+
+Measured on the 2-core development machine (shared with other jobs, so the
+two-process column is noisy; ``--seconds 1800 --repeats 2``): one simulated
+hour of the 2x2 grid 2.2 s through libsumo, 3.5-5.6 s through TraCI;
+simulated s per wall s
+
+| junctions | libsumo x1 | libsumo x2 | traci x1 | traci x2 |
+|---:|---:|---:|---:|---:|
+| 4 | 1695 | 2211 | 695 | 1771 |
+| 16 | 573 | 1231 | 233 | 514 |
+| 64 | 88 | 65 | 42 | 73 |
+
+SUMO's own stepping is most of the time (cProfile: ~85% in
+``simulationStep`` at 4 and 64 junctions), and the env reads every lane
+through one subscription per lane, so a TraCI step costs one round trip plus
+the signal changes; TraCI comes out 2-3x slower than libsumo, not the 10x of
+per-variable TraCI calls.
 """
 
 from __future__ import annotations
@@ -37,7 +54,7 @@ from tdlab.envs.traffic.nets import generate_grid  # noqa: E402
 
 
 def episode(
-    net: str, routes: str, backend: str, seconds: float, seed: int
+    net: str, routes: str | None, backend: str, seconds: float, seed: int
 ) -> tuple[float, float, float]:
     """(simulated seconds, wall seconds, throughput) of one episode."""
     env = TrafficSignalsEnv(net, routes, backend=backend, num_seconds=seconds)
