@@ -222,3 +222,24 @@ def write_routes(
         out.write(ET.tostring(root, encoding="unicode"))
         out.write("\n")
     return route_file
+
+
+def write_shipped(folder: str | Path | None = None) -> list[Path]:
+    """Regenerate the shipped nets and their one-hour route files (demand seed 0) in ``folder``."""
+    from tdlab.envs.traffic.nets import DATA, SHIPPED, generate_grid
+
+    folder = Path(DATA if folder is None else folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    written = []
+    for name, (rows, cols, rate, profile) in SHIPPED.items():
+        net_file = generate_grid(folder / f"{name}.net.xml", rows, cols)
+        route_file = write_routes(
+            net_file, folder / f"{name}.rou.xml", PoissonDemand(rate=rate, profile=profile), seed=0
+        )
+        written += [net_file, route_file]
+    return written
+
+
+if __name__ == "__main__":  # pragma: no cover - the maintainers' regeneration script
+    for p in write_shipped():
+        print(p)

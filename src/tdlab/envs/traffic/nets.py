@@ -15,7 +15,7 @@ least one green light and no yellow), and that program's cycle, which the
 fixed-time controller replays.
 
 The shipped nets (``grid2x2``, ``grid4x4``, in ``data/``) were made by
-:func:`write_shipped` (``python -m tdlab.envs.traffic.nets``), with routes from
+:func:`tdlab.envs.traffic.demand.write_shipped` (``python -m tdlab.envs.traffic.demand``), with routes from
 :mod:`tdlab.envs.traffic.demand`.
 """
 
@@ -293,24 +293,3 @@ def check_routes(route_file: str | Path) -> Path:
 def _first_line(err: BaseException) -> str:
     text = str(err).strip()
     return text.splitlines()[0] if text else type(err).__name__
-
-
-def write_shipped(folder: str | Path = DATA) -> list[Path]:
-    """Regenerate the shipped nets and their one-hour route files (demand seed 0) in ``folder``."""
-    from tdlab.envs.traffic.demand import PoissonDemand, write_routes
-
-    folder = Path(folder)
-    folder.mkdir(parents=True, exist_ok=True)
-    written = []
-    for name, (rows, cols, rate, profile) in SHIPPED.items():
-        net_file = generate_grid(folder / f"{name}.net.xml", rows, cols)
-        route_file = write_routes(
-            net_file, folder / f"{name}.rou.xml", PoissonDemand(rate=rate, profile=profile), seed=0
-        )
-        written += [net_file, route_file]
-    return written
-
-
-if __name__ == "__main__":  # pragma: no cover - the maintainers' regeneration script
-    for p in write_shipped():
-        print(p)
