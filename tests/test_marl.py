@@ -240,3 +240,12 @@ def test_same_step_rows_keep_the_last_steps_reward_and_final_observation():
     assert final.shape == (2, 5) and final[:, 3:].tolist() == [[1.0, 0.0], [0.0, 1.0]]
     assert info["final_info"]["action_mask"].tolist() == [[True, True, False], [True] * 3]
     venv.close()
+
+
+def test_a_single_agent_algorithm_on_a_multi_agent_id_is_one_sentence():
+    with pytest.raises(
+        ConfigError, match="multi-agent env and dqn a single-agent algorithm; use one of iql"
+    ):
+        tdlab.make_agent("dqn", "tdlab/TrafficSignals-v0")
+    with pytest.raises(ConfigError, match="not one of tdlab's multi-agent envs"):
+        tdlab.make_agent("ippo", "CartPole-v1")

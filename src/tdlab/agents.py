@@ -384,6 +384,14 @@ def make_agent(
     """
     info = algorithm_info(algo)
     if isinstance(env, str) and info.family != "marl":  # marl learners make their env copies
+        from tdlab.envs.multiagent import is_multiagent_id
+
+        if is_multiagent_id(env):
+            marl = ", ".join(n for n, a in ALGORITHMS.items() if a.family == "marl")
+            raise ConfigError(
+                f"{env} is a multi-agent env and {algo} a single-agent algorithm; use one of "
+                f"{marl}."
+            )
         import gymnasium as gym
 
         import tdlab.envs  # noqa: F401  (registers tdlab's ids)
