@@ -4,7 +4,7 @@ The issue's result, as a test: IPPO trained for 20 simulated hours (about a
 minute here) cuts the mean delay per trip of the fixed-time program by at
 least 40% and is at least as good as max-pressure, on three held-out demand
 seeds of one simulated hour each. Measured with these seeds: fixed-time 45.3 s,
-max-pressure 26.2 s, IPPO 22.6 s (-50%); ``benchmarks/traffic_2x2.py`` prints
+max-pressure 26.2 s, IPPO 22.6 s (-50%); ``benchmarks/traffic_signals.py`` prints
 the whole table (IDQN -51%, longest-queue-first -55%).
 """
 

@@ -1,4 +1,4 @@
-"""Traffic signals on the shipped 2x2 SUMO grid: the non-learning controllers against learners.
+"""Traffic signals on a shipped SUMO grid (2x2 or 4x4): the non-learning controllers against learners.
 
 Each controller and each trained learner runs one simulated hour
 (``num_seconds=3600``) on three held-out demand seeds (``--eval-seeds``,
@@ -11,7 +11,7 @@ The learners train on other seeds (SUMO's ``--seed`` of each episode follows
 from the training seed), through the Python API (``tdlab.make_agent``), for
 ``--hours`` simulated hours each; the wall time of training is printed.
 
-Run: ``python benchmarks/traffic_2x2.py [--hours H] [--learners ippo,idqn] [--json]``.
+Run: ``python benchmarks/traffic_signals.py [--net grid4x4] [--hours H] [--learners ippo,idqn] [--json]``.
 """
 
 from __future__ import annotations
@@ -42,8 +42,8 @@ KEYS = (
 )
 
 
-def run_controller(make: Any, seed: int, num_seconds: int) -> dict[str, float]:
-    env = make_parallel("tdlab/TrafficSignals-v0", num_seconds=num_seconds)
+def run_controller(make: Any, seed: int, num_seconds: int, net: str) -> dict[str, float]:
+    env = make_parallel("tdlab/TrafficSignals-v0", net_file=net, num_seconds=num_seconds)
     try:
         ctl = make(env)
         obs, infos = env.reset(seed=seed)
@@ -55,8 +55,8 @@ def run_controller(make: Any, seed: int, num_seconds: int) -> dict[str, float]:
         env.close()
 
 
-def run_learner(agent: Any, seed: int, num_seconds: int) -> dict[str, float]:
-    env = make_parallel("tdlab/TrafficSignals-v0", num_seconds=num_seconds)
+def run_learner(agent: Any, seed: int, num_seconds: int, net: str) -> dict[str, float]:
+    env = make_parallel("tdlab/TrafficSignals-v0", net_file=net, num_seconds=num_seconds)
     try:
         obs, infos = env.reset(seed=seed)
         while env.agents:
@@ -87,6 +87,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--learners", default="ippo,idqn")
     ap.add_argument("--eval-seeds", default="1001,1002,1003")
     ap.add_argument("--num-seconds", type=int, default=3600)
+    ap.add_argument("--net", default="grid2x2", help="a shipped net (grid2x2, grid4x4) or a path")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
     seeds = [int(s) for s in args.eval_seeds.split(",")]
@@ -97,8 +98,12 @@ def main(argv: list[str] | None = None) -> int:
         ("longest-queue-first", LongestQueueFirstController),
         ("random", RandomController),
     ):
-        table[name] = mean_metrics([run_controller(make, s, args.num_seconds) for s in seeds])
-    probe = make_parallel("tdlab/TrafficSignals-v0", num_seconds=args.num_seconds)
+        table[name] = mean_metrics(
+            [run_controller(make, s, args.num_seconds, args.net) for s in seeds]
+        )
+    probe = make_parallel(
+        "tdlab/TrafficSignals-v0", net_file=args.net, num_seconds=args.num_seconds
+    )
     n_agents = len(probe.possible_agents)
     delta = float(probe.delta_time)
     probe.close()
@@ -106,14 +111,16 @@ def main(argv: list[str] | None = None) -> int:
         env_steps = int(args.hours * 3600 / delta)
         agent = tdlab.make_agent(
             name,
-            lambda: make_parallel("tdlab/TrafficSignals-v0", num_seconds=args.num_seconds),
+            lambda: make_parallel(
+                "tdlab/TrafficSignals-v0", net_file=args.net, num_seconds=args.num_seconds
+            ),
             seed=0,
             **LEARNERS[name],
         )
         t0 = time.perf_counter()
         agent.learn(total_steps=env_steps * n_agents)
         wall = time.perf_counter() - t0
-        row = mean_metrics([run_learner(agent, s, args.num_seconds) for s in seeds])
+        row = mean_metrics([run_learner(agent, s, args.num_seconds, args.net) for s in seeds])
         row["train_wall_s"] = wall
         row["train_sim_hours"] = args.hours
         table[name] = row
@@ -121,7 +128,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.json:
         print(json.dumps(table, indent=2))
         return 0
-    print(f"2x2 grid, {args.num_seconds} s episodes, eval seeds {seeds}")
+    print(f"{args.net}, {args.num_seconds} s episodes, eval seeds {seeds}")
     print(f"{'controller':22s}" + "".join(f"{k:>20s}" for k in KEYS))
     for name, row in table.items():
         print(f"{name:22s}" + "".join(f"{row.get(k, float('nan')):20.2f}" for k in KEYS))
