@@ -34,6 +34,17 @@ class MissingDependencyError(TdlabError, ImportError):
     """An optional extra is needed but not installed."""
 
 
+class SimulationDied(TdlabError, RuntimeError):
+    """The simulator behind an env stopped answering (SUMO: its process died or SUMO failed).
+
+    ``reason`` holds SUMO's own message (or the connection error), without the advice around it.
+    """
+
+    def __init__(self, message: str, reason: str = "") -> None:
+        super().__init__(message)
+        self.reason = reason
+
+
 class KernelError(TdlabError, TypeError):
     """A compiled (numba) kernel could not be compiled for the arguments it got: a tdlab bug."""
 

@@ -42,7 +42,7 @@ import weakref
 from pathlib import Path
 from typing import Any
 
-from tdlab.errors import ConfigError, TdlabError
+from tdlab.errors import ConfigError, SimulationDied
 
 #: The one-sentence fix named by every "SUMO is missing" error.
 INSTALL_HINT = (
@@ -50,17 +50,6 @@ INSTALL_HINT = (
 )
 
 BACKENDS = ("auto", "libsumo", "traci")
-
-
-class SimulationDied(TdlabError, RuntimeError):
-    """The SUMO simulation behind an env stopped answering (its process died or SUMO failed).
-
-    ``reason`` holds SUMO's own message (or the connection error), without the advice around it.
-    """
-
-    def __init__(self, message: str, reason: str = "") -> None:
-        super().__init__(message)
-        self.reason = reason
 
 
 def sumo_home() -> Path:
