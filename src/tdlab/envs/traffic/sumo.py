@@ -6,8 +6,10 @@ sets ``SUMO_HOME`` to it when the user has not set it, so nobody has to.
 
 Two ways to drive a simulation, one interface (:class:`Simulation`):
 
-* **libsumo** runs SUMO inside this Python process: no sockets, about ten
-  times faster than TraCI, but only one simulation per process (it is a C++
+* **libsumo** runs SUMO inside this Python process: no sockets, 2-3x faster
+  than TraCI with the env's subscriptions (``benchmarks/traffic_throughput.py``;
+  SUMO's docs say up to 10x for call-heavy clients), but only one simulation
+  per process (it is a C++
   library with global state).
 * **TraCI** runs ``sumo`` as a child process and talks to it over a local
   socket; any number of simulations can share a process.
