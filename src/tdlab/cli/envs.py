@@ -108,6 +108,16 @@ def _train_rows(skip: set[str]) -> list[dict[str, Any]]:
     return rows
 
 
+def _multiagent_rows() -> list[dict[str, Any]]:
+    """tdlab's multi-agent ids with their one-line descriptions (nothing is imported or made)."""
+    from tdlab.envs.multiagent import MULTIAGENT_ENV_IDS, describe
+
+    return [
+        {"id": i, "commands": ["train"], "multiagent": True, "description": describe(i)}
+        for i in MULTIAGENT_ENV_IDS
+    ]
+
+
 def _short_space(text: str | None) -> str:
     """``Box(low, high, (4,), float32)`` -> ``Box(4,) float32``; other spaces unchanged."""
     if not text:
@@ -127,9 +137,16 @@ def cmd_envs(args: argparse.Namespace) -> int:
         key = "Taxi" if i.startswith("Taxi-") else i
         theirs.append(_env_row(i, TOY_TEXT_DESCRIPTIONS.get(key, "")))
     train_only = _train_rows({row["id"] for row in theirs})
+    multi = _multiagent_rows()
     if args.json:
         print_json(
-            {"tdlab": ours, "gymnasium": theirs, "gymnasium_train": train_only, "more": MORE_IDS}
+            {
+                "tdlab": ours,
+                "multiagent": multi,
+                "gymnasium": theirs,
+                "gymnasium_train": train_only,
+                "more": MORE_IDS,
+            }
         )
         return 0
     from rich import box
@@ -166,6 +183,18 @@ def cmd_envs(args: argparse.Namespace) -> int:
                 else f"[red]{escape(row['error'])}[/red]",
             )
         console.print(table)
+    table = Table(
+        title="Multi-agent environments (PettingZoo ParallelEnvs; the marl extra)",
+        header_style="bold",
+        title_justify="left",
+        box=box.SIMPLE_HEAD,
+    )
+    table.add_column("id", no_wrap=True)
+    table.add_column("commands", no_wrap=True)
+    table.add_column("description", ratio=1)
+    for row in multi:
+        table.add_row(row["id"], ", ".join(row["commands"]), escape(row["description"]))
+    console.print(table)
     console.print(
         "Solve a finite one exactly: tdlab solve ENV_ID  (tdlab solve --help for options)"
     )

@@ -108,7 +108,7 @@ def _is_deep(args: argparse.Namespace) -> bool:
 
         algo = read_config_file(args.config).get("algo")
     info = ALGORITHMS.get(str(algo)) if algo is not None else None
-    return info is not None and info.family == "deep"
+    return info is not None and info.family in ("deep", "marl") and str(algo) != "iql"
 
 
 def cmd_train(args: argparse.Namespace) -> int:

@@ -208,7 +208,7 @@ def train(
         exp = Experiment.resume(Path(resume), explicit, progress)
     else:
         cfg = resolve_config(explicit, config, overrides or [])
-        exp = Experiment.fresh(cfg, run_dir, progress)
+        exp = experiment_class(cfg).fresh(cfg, run_dir, progress)
     exp.draw = bool(plots)
     try:
         if tensorboard:
@@ -261,19 +261,24 @@ def resolve_config(explicit: dict[str, Any], config: Any, overrides: list[str]) 
     return RunConfig.from_dict(merged)
 
 
+def experiment_class(cfg: RunConfig) -> type[Experiment]:
+    """:class:`Experiment`, or :class:`tdlab.run.marl.MarlExperiment` for multi-agent runs."""
+    from tdlab.run import marl
+
+    return marl.marl_experiment_class(Experiment) if marl.is_marl_config(cfg) else Experiment
+
+
 # ---------------------------------------------------------------------- the experiment
 class Experiment:
     """One run directory being trained: config, env, agent, files and schedules."""
 
     def __init__(self, cfg: RunConfig, progress: bool | None) -> None:
-        from tdlab.agents import algorithm_info, make_agent, make_config
-
         self.t0 = time.perf_counter()
         self.notes: list[str] = []  # logged once the run directory exists (not before an error)
-        info = algorithm_info(cfg.algo)
+        info = self._algo_info(cfg)
         self.family = info.family
         # Validate the hyperparameters before making the env (cheaper, clearer errors first).
-        make_config(cfg.algo, **cfg.hyperparameters)
+        self._check_hyperparameters(cfg)
         if self.family == "bandit":
             if cfg.episodes is not None:
                 raise ConfigError(
@@ -302,24 +307,13 @@ class Experiment:
                 f"{cfg.algo} learns the values of a fixed policy, so its returns do not improve; "
                 f"--target-return applies to control algorithms."
             )
-        self.env = make_env(cfg.env, cfg.env_kwargs)
-        _check_env_fits(cfg, self.family, self.env)
-        self.agent = make_agent(
-            cfg.algo,
-            self.env,
-            runs=cfg.runs,
-            seed=cfg.seed,
-            batched=cfg.batched,
-            **cfg.hyperparameters,
-        )
+        self.env, self.agent = self._build(cfg)
         if cfg.steps is not None and hasattr(self.agent, "set_horizon"):
             self.agent.set_horizon(cfg.steps)  # schedules that span the run (epsilon, beta, lr)
         self.kind = getattr(self.agent, "kind", None) or (
             "bandit" if self.family == "bandit" else "episodic"
         )
-        cfg.hyperparameters = resolved_hyperparameters(
-            cfg.algo, self.agent.config, cfg.hyperparameters
-        )
+        cfg.hyperparameters = self._resolved_hyperparameters(cfg)
         self.cfg = cfg
         self.can_eval = self.kind == "episodic" and self.family != "prediction"
         if self.family == "prediction" and cfg.eval_freq is not None:
@@ -351,6 +345,50 @@ class Experiment:
         show = sys.stderr.isatty() if progress is None else bool(progress)
         self.progress = RichProgress(f"{cfg.algo}") if show else NullProgress()
 
+    # -- what a subclass (tdlab.run.marl.MarlExperiment) replaces ----------------------
+    def _algo_info(self, cfg: RunConfig) -> Any:
+        from tdlab.agents import algorithm_info
+
+        return algorithm_info(cfg.algo)
+
+    def _check_hyperparameters(self, cfg: RunConfig) -> None:
+        from tdlab.agents import make_config
+
+        make_config(cfg.algo, **cfg.hyperparameters)
+
+    def _build(self, cfg: RunConfig) -> tuple[Any, Any]:
+        """The env and the agent of the run."""
+        from tdlab.agents import make_agent
+
+        env = make_env(cfg.env, cfg.env_kwargs)
+        _check_env_fits(cfg, self.family, env)
+        agent = make_agent(
+            cfg.algo,
+            env,
+            runs=cfg.runs,
+            seed=cfg.seed,
+            batched=cfg.batched,
+            **cfg.hyperparameters,
+        )
+        return env, agent
+
+    def _resolved_hyperparameters(self, cfg: RunConfig) -> dict[str, Any]:
+        return resolved_hyperparameters(cfg.algo, self.agent.config, cfg.hyperparameters)
+
+    def _metrics_fields(self) -> tuple[str, ...]:
+        return BANDIT_FIELDS if self.kind == "bandit" else EPISODE_FIELDS
+
+    def _extra_meta(self) -> dict[str, Any]:
+        """More of the harness's state for the checkpoint's meta (JSON)."""
+        return {}
+
+    def _load_extra_meta(self, meta: dict[str, Any]) -> None:
+        """Restore what :meth:`_extra_meta` saved (on ``--resume``)."""
+
+    @classmethod
+    def _check_resumable(cls, cfg: RunConfig, run_dir: Path) -> None:
+        """Raise one sentence if runs of ``cfg`` cannot be resumed at all."""
+
     # -- construction ---------------------------------------------------------------
     @classmethod
     def fresh(
@@ -361,8 +399,7 @@ class Experiment:
         (exp.dir / "checkpoints").mkdir(exist_ok=True)
         (exp.dir / "plots").mkdir(exist_ok=True)
         atomic_write_text(exp.dir / "config.toml", cfg.to_toml())
-        fields = BANDIT_FIELDS if exp.kind == "bandit" else EPISODE_FIELDS
-        atomic_write_text(exp.dir / "metrics.csv", header(fields))
+        atomic_write_text(exp.dir / "metrics.csv", header(exp._metrics_fields()))
         atomic_write_text(exp.dir / "eval.csv", header(EVAL_FIELDS))
         exp._init_schedules()
         exp._open_files()
@@ -387,6 +424,8 @@ class Experiment:
                     f"{run_dir} was configured with {key} = {getattr(cfg, key)!r}, but {flag} "
                     f"gives {value!r}; --resume continues a run as configured (drop {flag})."
                 )
+        klass = experiment_class(cfg)
+        klass._check_resumable(cfg, run_dir)
         last = run_dir / "checkpoints" / "last.npz"
         if not last.is_file():
             raise ConfigError(
@@ -400,7 +439,7 @@ class Experiment:
                 f"{cfg_path} differs from the config in {last} (it was edited after the run "
                 f"started); restore it, or start a new run with --config."
             )
-        exp = cls(cfg, progress)
+        exp = klass(cfg, progress)
         exp.dir = run_dir
         try:
             exp.agent.load_state_dict(state)
@@ -413,6 +452,7 @@ class Experiment:
             ) from e
         exp.state = HarnessState.from_dict(meta.get("harness", {}))
         exp._prior_wall = float(exp.state.wall_s)
+        exp._load_extra_meta(meta)
         exp._rewrite_files()
         exp._open_files()
         log.info(f"resuming {run_dir} at step {exp.agent.steps}")
@@ -676,6 +716,7 @@ class Experiment:
             "run_config": json.loads(json.dumps(self.cfg.to_dict())),
             "kind": self.kind,
             "tdlab_version": _version(),
+            **self._extra_meta(),
         }
         data = checkpoint_bytes(self.agent.state_dict(), meta)
         atomic_write_bytes(self.dir / "checkpoints" / "last.npz", data)
@@ -987,6 +1028,22 @@ def evaluate_run(
     With the defaults this reproduces the run's final evaluation exactly
     (same seed, same step).
     """
+    from tdlab.run import marl
+
+    p = Path(run_dir)
+    if (p / "config.toml").is_file():
+        mcfg = RunConfig.from_dict(read_config_file(p / "config.toml"))
+        if marl.is_marl_config(mcfg):
+            path = p / "checkpoints" / f"{checkpoint}.npz"
+            if not path.is_file():
+                raise ConfigError(f"{p} has no checkpoint {path} (iql runs write none).")
+            state, _ = load_checkpoint(path)
+            n = mcfg.eval_episodes if episodes is None else episodes
+            if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+                raise ConfigError(f"--episodes must be a positive integer, got {n!r}.")
+            return marl.evaluate_run(
+                mcfg, state, run_dir, n, checkpoint, mcfg.seed if seed is None else seed
+            )
     cfg, agent, meta = load_run(run_dir, checkpoint)
     kind = getattr(agent, "kind", None) or meta.get("kind", "episodic")
     if kind == "bandit":

@@ -1,7 +1,8 @@
 """The pictures of a run directory, drawn from its files (or from a live agent).
 
 * ``plots/learning_curve.png``: return and steps per episode against the
-  episode (mean over runs, 95% band, smoothed); for bandit runs, average
+  episode (mean over runs, 95% band, smoothed; for multi-agent runs the team
+  return per env episode, from team.csv); for bandit runs, average
   reward and % optimal action against the step. :func:`plot_runs` overlays
   several run directories (``tdlab plot DIR DIR ...``).
 * ``plots/value_map.png`` (grid worlds with a model): the learned
@@ -51,7 +52,15 @@ def read_run(path: str | Path) -> RunFiles:
     if not metrics.is_file():
         raise ConfigError(f"{p} has no metrics.csv yet (the run has not started training).")
     head, rows = read_csv(metrics)
-    if head == EPISODE_FIELDS:
+    team = p / "team.csv"
+    if head == (*EPISODE_FIELDS, "agent") and team.is_file():
+        # A multi-agent run (tdlab.run.marl): its curve is the team return per env episode,
+        # the same for learners and controllers.
+        _, team_rows = read_csv(team)
+        return RunFiles(p, config, "episodic", team_rows[:, : len(EPISODE_FIELDS)])
+    if head == (*EPISODE_FIELDS, "agent"):
+        kind, rows = "episodic", rows[:, : len(EPISODE_FIELDS)]
+    elif head == EPISODE_FIELDS:
         kind = "episodic"
     elif head == BANDIT_FIELDS:
         kind = "bandit"
