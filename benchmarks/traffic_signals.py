@@ -31,15 +31,9 @@ from tdlab.envs.traffic.controllers import (
     MaxPressureController,
     RandomController,
 )
+from tdlab.envs.traffic.metrics import METRIC_NAMES
 
-KEYS = (
-    "mean_delay",
-    "mean_waiting_time",
-    "mean_trip_time",
-    "throughput",
-    "vehicles_in_net",
-    "vehicles_waiting_to_enter",
-)
+KEYS = METRIC_NAMES
 
 
 def run_controller(make: Any, seed: int, num_seconds: int, net: str) -> dict[str, float]:
