@@ -87,8 +87,9 @@ def schedule_values(p: np.ndarray, off: int, counts: np.ndarray, out: np.ndarray
 # below the resolution of a double. A fixed count keeps the draws independent
 # of the table, and the code has no branch on the data beyond the final select:
 # draws on demand (a tie-break only on ties) and a rejection loop both cost
-# more than the whole rest of a step (mispredictions; numba's reference
-# counting around a call in a conditional block).
+# more than the whole rest of a step (mispredictions; and a call in a
+# conditional block cost 22 ns a decision even when never taken, most likely
+# numba's reference counting around it).
 @njit(cache=True)
 def below(v: Any, n: int) -> int:
     """``floor(v * n / 2**64)``: an integer in [0, n) from the 64-bit draw ``v`` (``0 < n < 2**32``)."""
