@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 import tdlab
-from tdlab.envs.multiagent import make_parallel
+from tdlab.envs.multiagent import make_parallel, play_episodes
 from tdlab.envs.traffic.controllers import (
     FixedTimeController,
     LongestQueueFirstController,
@@ -37,27 +37,26 @@ KEYS = METRIC_NAMES
 
 
 def run_controller(make: Any, seed: int, num_seconds: int, net: str) -> dict[str, float]:
-    env = make_parallel("tdlab/TrafficSignals-v0", net_file=net, num_seconds=num_seconds)
-    try:
-        ctl = make(env)
-        obs, infos = env.reset(seed=seed)
-        ctl.reset()
-        while env.agents:
-            obs, _, _, _, infos = env.step(ctl.act(env))
-        return dict(env.metrics())
-    finally:
-        env.close()
+    """One episode of a fresh controller on a fresh env: the env's team metrics."""
+    holder: dict[str, Any] = {}
+
+    def act(env: Any, obs: Any, infos: Any) -> dict[str, int]:
+        if "c" not in holder:
+            holder["c"] = make(env)
+            holder["c"].reset()
+        return holder["c"].act(env)
+
+    return play_episodes(act, lambda: traffic_env(net, num_seconds), [seed])["metrics"][0]
 
 
 def run_learner(agent: Any, seed: int, num_seconds: int, net: str) -> dict[str, float]:
-    env = make_parallel("tdlab/TrafficSignals-v0", net_file=net, num_seconds=num_seconds)
-    try:
-        obs, infos = env.reset(seed=seed)
-        while env.agents:
-            obs, _, _, _, infos = env.step(agent.act_all(obs, infos))
-        return dict(env.metrics())
-    finally:
-        env.close()
+    """One greedy episode of a trained learner: the env's team metrics."""
+    act = lambda env, obs, infos: agent.act_all(obs, infos)  # noqa: E731
+    return play_episodes(act, lambda: traffic_env(net, num_seconds), [seed])["metrics"][0]
+
+
+def traffic_env(net: str, num_seconds: int) -> Any:
+    return make_parallel("tdlab/TrafficSignals-v0", net_file=net, num_seconds=num_seconds)
 
 
 def mean_metrics(rows: list[dict[str, float]]) -> dict[str, float]:
@@ -95,9 +94,7 @@ def main(argv: list[str] | None = None) -> int:
         table[name] = mean_metrics(
             [run_controller(make, s, args.num_seconds, args.net) for s in seeds]
         )
-    probe = make_parallel(
-        "tdlab/TrafficSignals-v0", net_file=args.net, num_seconds=args.num_seconds
-    )
+    probe = traffic_env(args.net, args.num_seconds)
     n_agents = len(probe.possible_agents)
     delta = float(probe.delta_time)
     probe.close()
@@ -105,9 +102,7 @@ def main(argv: list[str] | None = None) -> int:
         env_steps = int(args.hours * 3600 / delta)
         agent = tdlab.make_agent(
             name,
-            lambda: make_parallel(
-                "tdlab/TrafficSignals-v0", net_file=args.net, num_seconds=args.num_seconds
-            ),
+            lambda: traffic_env(args.net, args.num_seconds),
             seed=0,
             **LEARNERS[name],
         )

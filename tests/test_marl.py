@@ -13,8 +13,8 @@ from pettingzoo import ParallelEnv  # noqa: E402
 from pettingzoo.test import parallel_api_test  # noqa: E402
 
 import tdlab  # noqa: E402
+from tdlab.envs.multiagent import play_episodes  # noqa: E402
 from tdlab.errors import ConfigError  # noqa: E402
-from tdlab.marl.ppo import evaluate  # noqa: E402
 from tdlab.marl.vector import AgentRows, FlatAgents  # noqa: E402
 
 
@@ -171,7 +171,7 @@ def test_the_shared_policy_learns_each_agents_own_mapping(algo):
     kw = DQN_KW if algo == "idqn" else PG
     agent = tdlab.make_agent(algo, Match, seed=0, **kw)
     agent.learn(total_steps=6000)
-    result = evaluate(agent, Match(), episodes=20, seed=100)
+    result = play_episodes(lambda env, o, i: agent.act_all(o, i), Match, range(100, 120))
     assert result["returns"].shape == (20, 2)
     assert result["team"].mean() >= 15.0
     assert agent.env_steps == agent.steps // 2
@@ -213,7 +213,9 @@ def test_iql_gives_each_agent_its_own_table_and_learns_its_mapping():
     agent.learn(total_steps=600)
     assert agent.algo.Q.shape == (2, 8, 3)
     assert agent.episodes.tolist() == [75, 75]  # 600 steps of 8-step episodes, per agent
-    result = evaluate(agent, Match(same=True), episodes=10, seed=50)
+    result = play_episodes(
+        lambda env, o, i: agent.act_all(o, i), lambda: Match(same=True), range(50, 60)
+    )
     assert result["team"].mean() == 16.0
     # unseen observations number nothing at acting time
     assert len(agent.batch.disc[0].ids) == 3

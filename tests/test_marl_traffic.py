@@ -17,21 +17,19 @@ pytest.importorskip("torch")
 pytest.importorskip("libsumo")
 
 import tdlab  # noqa: E402
-from tdlab.envs.multiagent import make_parallel  # noqa: E402
+from tdlab.envs.multiagent import make_parallel, play_episodes  # noqa: E402
 from tdlab.envs.traffic.controllers import FixedTimeController, MaxPressureController  # noqa: E402
 
 SEEDS = (1001, 1002, 1003)
 
 
-def _delay(policy, seed: int) -> float:
-    env = make_parallel("tdlab/TrafficSignals-v0", num_seconds=3600)
-    try:
-        obs, infos = env.reset(seed=seed)
-        while env.agents:
-            obs, _, _, _, infos = env.step(policy(env, obs, infos))
-        return float(env.metrics()["mean_delay"])
-    finally:
-        env.close()
+def _env():
+    return make_parallel("tdlab/TrafficSignals-v0", num_seconds=3600)
+
+
+def _delay(act) -> float:
+    """The mean delay per trip over the held-out seeds, each a fresh episode."""
+    return float(np.mean([m["mean_delay"] for m in play_episodes(act, _env, SEEDS)["metrics"]]))
 
 
 @pytest.mark.slow
@@ -39,25 +37,25 @@ def test_ippo_cuts_the_fixed_time_delay_by_40_percent_and_matches_max_pressure()
     def controller(cls):
         state = {}
 
-        def act(env, obs, infos):
-            if "c" not in state or state["env"] is not env:
-                state["c"], state["env"] = cls(env), env
+        def act(env, obs, infos):  # one controller; it notices new episodes itself
+            if "c" not in state:
+                state["c"] = cls(env)
                 state["c"].reset()
             return state["c"].act(env)
 
         return act
 
-    fixed = np.mean([_delay(controller(FixedTimeController), s) for s in SEEDS])
-    pressure = np.mean([_delay(controller(MaxPressureController), s) for s in SEEDS])
+    fixed = _delay(controller(FixedTimeController))
+    pressure = _delay(controller(MaxPressureController))
     agent = tdlab.make_agent(
         "ippo",
-        lambda: make_parallel("tdlab/TrafficSignals-v0", num_seconds=3600),
+        _env,
         seed=0,
         n_steps=256,
         batch_size=256,
         n_epochs=4,
     )
     agent.learn(total_steps=20 * 720 * agent.n_agents)  # 20 simulated hours of 5 s decisions
-    learned = np.mean([_delay(lambda env, o, i: agent.act_all(o, i), s) for s in SEEDS])
+    learned = _delay(lambda env, o, i: agent.act_all(o, i))
     assert learned <= 0.6 * fixed, (learned, fixed)
     assert learned <= pressure, (learned, pressure)

@@ -10,13 +10,17 @@ points are imported on first use, so ``import tdlab`` never imports SUMO:
 
 :func:`make_parallel` builds one by id; an AEC env (PettingZoo's other API)
 is turned into a parallel one by PettingZoo's own converter
-(:func:`pettingzoo.utils.conversions.aec_to_parallel`).
+(:func:`pettingzoo.utils.conversions.aec_to_parallel`). :func:`play_episodes`
+plays episodes with any policy or controller and collects the returns and the
+env's team metrics (:func:`team_metrics`), for evaluations and benchmarks.
 """
 
 from __future__ import annotations
 
 import importlib
 from typing import Any
+
+import numpy as np
 
 from tdlab.errors import ConfigError
 
@@ -88,3 +92,72 @@ def as_parallel(env: Any) -> Any:
 
         return aec_to_parallel(env)
     raise ConfigError(f"expected a PettingZoo ParallelEnv or AECEnv, got {type(env).__name__}.")
+
+
+def team_metrics(infos: dict[str, Any]) -> dict[str, float]:
+    """The env's team metrics in an episode's last infos.
+
+    They are the numbers an env reports at an episode's end: the ``"metrics"``
+    dict of an agent's last ``info`` (TrafficSignals) and that info's other
+    numeric scalars (Warehouse's ``deliveries``), from the first agent that has any.
+
+    >>> team_metrics({"a": {"metrics": {"mean_delay": 3.0}, "deliveries": 2, "action_mask": [1]}})
+    {'mean_delay': 3.0, 'deliveries': 2.0}
+    """
+    out: dict[str, float] = {}
+    for info in infos.values():
+        if not isinstance(info, dict):
+            continue
+        nested = info.get("metrics")
+        if isinstance(nested, dict):
+            for k, v in nested.items():
+                if _is_number(v):
+                    out.setdefault(str(k), float(v))
+        for k, v in info.items():
+            if k not in ("metrics", "action_mask") and _is_number(v):
+                out.setdefault(str(k), float(v))
+        if out:
+            break
+    return out
+
+
+def _is_number(v: Any) -> bool:
+    return isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, bool)
+
+
+def play_episodes(act: Any, make_env: Any, seeds: Any) -> dict[str, Any]:
+    """Episodes of a fresh parallel env per ``act(env, obs, infos) -> actions``, one per seed.
+
+    Returns ``{"team": (E,) team returns, "returns": (E, agents) each agent's
+    return (``possible_agents`` order), "lengths": (E,), "truncated": (E,) bool,
+    "metrics": [the env's team metrics per episode]}``.
+    """
+    seeds = [int(s) for s in seeds]
+    env = make_env()
+    team, lengths, truncated, metrics = [], [], [], []
+    names = list(env.possible_agents)
+    returns = np.zeros((len(seeds), len(names)))
+    try:
+        for e, s in enumerate(seeds):
+            obs, infos = env.reset(seed=s)
+            total, n, cut = 0.0, 0, False
+            while env.agents:
+                obs, rewards, _, truncs, infos = env.step(act(env, obs, infos))
+                total += float(sum(float(v) for v in rewards.values()))
+                for i, a in enumerate(names):
+                    returns[e, i] += float(rewards.get(a, 0.0))
+                n += 1
+                cut = cut or any(bool(v) for v in truncs.values())
+            team.append(total)
+            lengths.append(n)
+            truncated.append(cut)
+            metrics.append(team_metrics(infos))
+    finally:
+        env.close()
+    return {
+        "team": np.asarray(team, dtype=float),
+        "returns": returns,
+        "lengths": np.asarray(lengths, dtype=np.int64),
+        "truncated": np.asarray(truncated, dtype=bool),
+        "metrics": metrics,
+    }

@@ -27,8 +27,6 @@ from __future__ import annotations
 import dataclasses
 from typing import Any
 
-import numpy as np
-
 from tdlab.deep import common
 from tdlab.deep.ppo import PPO, PPOConfig
 from tdlab.errors import ConfigError
@@ -98,28 +96,3 @@ def build(
         raise ConfigError(f"{name} learns one run at a time; use --runs 1.")
     cls = MAPPO if name == "mappo" else IPPO
     return cls(env, config, seed, name)  # type: ignore[arg-type]
-
-
-def evaluate(
-    agent: Any, env: Any, episodes: int = 1, seed: int = 0, deterministic: bool = True
-) -> dict[str, Any]:
-    """Run ``episodes`` episodes of a parallel env with ``agent.act_all``; per-agent and team returns.
-
-    Returns ``{"returns": (episodes, agents) array, "team": (episodes,) sums,
-    "infos": the last step's infos of each episode}``.
-    """
-    from tdlab.envs.multiagent import as_parallel
-
-    par = as_parallel(env)
-    names = list(par.possible_agents)
-    returns = np.zeros((episodes, len(names)))
-    last: list[dict[str, Any]] = []
-    for ep in range(episodes):
-        obs, infos = par.reset(seed=seed + ep)
-        while par.agents:
-            actions = agent.act_all(obs, infos, deterministic)
-            obs, rewards, _, _, infos = par.step(actions)
-            for i, a in enumerate(names):
-                returns[ep, i] += float(rewards.get(a, 0.0))
-        last.append(infos)
-    return {"returns": returns, "team": returns.sum(axis=1), "infos": last}

@@ -69,6 +69,7 @@ from typing import Any
 
 import numpy as np
 
+from tdlab.envs.multiagent import play_episodes, team_metrics
 from tdlab.errors import ConfigError
 from tdlab.run.config import RunConfig
 from tdlab.run.evaluate import EvalResult, eval_rng
@@ -145,33 +146,6 @@ def check_pairing(algo: str, env_id: str) -> str:
 
 
 # ---------------------------------------------------------------------- team metrics
-def team_metrics(infos: dict[str, Any]) -> dict[str, float]:
-    """The env's team metrics in an episode's last infos (see the module docstring).
-
-    >>> team_metrics({"a": {"metrics": {"mean_delay": 3.0}, "deliveries": 2, "action_mask": [1]}})
-    {'mean_delay': 3.0, 'deliveries': 2.0}
-    """
-    out: dict[str, float] = {}
-    for info in infos.values():
-        if not isinstance(info, dict):
-            continue
-        nested = info.get("metrics")
-        if isinstance(nested, dict):
-            for k, v in nested.items():
-                if _is_number(v):
-                    out.setdefault(str(k), float(v))
-        for k, v in info.items():
-            if k not in ("metrics", "action_mask") and _is_number(v):
-                out.setdefault(str(k), float(v))
-        if out:
-            break
-    return out
-
-
-def _is_number(v: Any) -> bool:
-    return isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, bool)
-
-
 def _team_recorder_class() -> type:
     from pettingzoo.utils.wrappers import BaseParallelWrapper
 
@@ -469,39 +443,6 @@ def eval_text(evals: list[dict[str, Any]]) -> str:
 
 
 # ---------------------------------------------------------------------- evaluation
-def play_episodes(
-    act: Any, make_env: Any, seeds: list[int], deterministic: bool = True
-) -> dict[str, Any]:
-    """Episodes of a fresh parallel env per ``act(env, obs, infos) -> actions``, one per seed.
-
-    Returns ``{"team": (E,) team returns, "lengths": (E,), "truncated": (E,) bool,
-    "metrics": [the env's team metrics per episode]}``.
-    """
-    env = make_env()
-    team, lengths, truncated, metrics = [], [], [], []
-    try:
-        for s in seeds:
-            obs, infos = env.reset(seed=int(s))
-            total, n, cut = 0.0, 0, False
-            while env.agents:
-                obs, rewards, _, truncs, infos = env.step(act(env, obs, infos))
-                total += float(sum(float(v) for v in rewards.values()))
-                n += 1
-                cut = cut or any(bool(v) for v in truncs.values())
-            team.append(total)
-            lengths.append(n)
-            truncated.append(cut)
-            metrics.append(team_metrics(infos))
-    finally:
-        env.close()
-    return {
-        "team": np.asarray(team, dtype=float),
-        "lengths": np.asarray(lengths, dtype=np.int64),
-        "truncated": np.asarray(truncated, dtype=bool),
-        "metrics": metrics,
-    }
-
-
 def mean_metrics(rows: list[dict[str, float]]) -> dict[str, float]:
     """The mean of each metric over the rows that have it."""
     keys: list[str] = []
