@@ -442,3 +442,47 @@ def test_updates_equal_stable_baselines3_td3():
                 assert torch.allclose(bias[i, 0], lin.bias, atol=1e-6)
     # and they moved: the actor and its target changed from their start
     assert not torch.allclose(linears(ours.actor)[0].weight, linears(ours.actor_target)[0].weight)
+
+
+# ---------------------------------------------------------------------- Ornstein-Uhlenbeck noise
+def _ou_agent(**kw):
+    env = gym.make("Pendulum-v1")
+    return tdlab.make_agent(
+        "td3", env, noise_type="ornstein-uhlenbeck", action_noise=0.5, net_arch=[8], **kw
+    )
+
+
+def test_ou_noise_is_the_sde_discretised_as_sb3_does():
+    """x_{t+1} = x_t - theta x_t dt + sigma sqrt(dt) eps, from 0: the variance after n steps is
+    sigma^2 dt (1 - r^(2n)) / (1 - r^2) with r = 1 - theta dt, and successive values are
+    correlated with coefficient r (stationary); checked over 4,000 independent processes."""
+    agent = _ou_agent()
+    c = agent.config
+    mu = np.zeros((4000, 1))
+    xs = []
+    for _ in range(300):
+        agent._explore(mu)
+        xs.append(agent._ou.copy())
+    xs = np.array(xs)[:, :, 0]
+    r = 1 - c.noise_theta * c.noise_dt
+    n = np.arange(1, 301)
+    var = 0.25 * c.noise_dt * (1 - r ** (2 * n)) / (1 - r**2)
+    assert np.allclose(xs.var(axis=1)[[49, 149, 299]], var[[49, 149, 299]], rtol=0.08)
+    lag1 = np.mean(xs[-1] * xs[-2]) / np.sqrt(np.mean(xs[-1] ** 2) * np.mean(xs[-2] ** 2))
+    assert abs(lag1 - r * np.sqrt(var[-2] / var[-1])) < 0.01
+    white = tdlab.make_agent("td3", gym.make("Pendulum-v1"), action_noise=0.5, net_arch=[8])
+    a, b = white._explore(mu), white._explore(mu)
+    assert abs(np.corrcoef(a[:, 0], b[:, 0])[0, 1]) < 0.05  # the Gaussian default is white
+
+
+def test_ou_noise_restarts_when_an_episode_ends():
+    agent = _ou_agent(learning_starts=0, num_envs=2)
+    agent.learn(total_steps=199 * 2)  # Pendulum's episodes end at step 200
+    assert np.all(agent._ou != 0)
+    agent.learn(total_steps=200 * 2)
+    assert np.all(agent._ou == 0)
+
+
+def test_noise_type_is_checked():
+    with pytest.raises(ConfigError, match="noise_type"):
+        tdlab.make_agent("td3", gym.make("Pendulum-v1"), noise_type="pink")

@@ -176,8 +176,8 @@ def test_td3_noise() -> None:
     }
     assert z.warnings == [] and z.steps == 300_000
     ou = zoo_config("td3", "OU-v0", path=DATA)
-    assert ou.hyperparameters == {"action_noise": 0.5}
-    assert keys(ou.warnings) == ["noise_type"]
+    assert ou.hyperparameters == {"action_noise": 0.5, "noise_type": "ornstein-uhlenbeck"}
+    assert ou.warnings == []
     # No noise_type: RL-Zoo (SB3's TD3) explores with no action noise, so tdlab's 0.1 default is off.
     assert zoo_config("td3", "Quiet-v0", path=DATA).hyperparameters == {
         "learning_starts": 10_000,

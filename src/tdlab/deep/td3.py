@@ -74,6 +74,9 @@ except ModuleNotFoundError as e:  # the deep extra is optional; say how to get i
 
 from tdlab.deep.sac import TwinQ
 
+#: The exploration noises of :class:`TD3Config` (``noise_type``).
+NOISE_TYPES = ("normal", "ornstein-uhlenbeck")
+
 
 @dataclasses.dataclass
 class TD3Config:
@@ -95,6 +98,13 @@ class TD3Config:
         action_noise: standard deviation of the Gaussian exploration noise added to the
             actor's action, as a fraction of the half-range, >= 0 (0: none, SB3's default;
             the paper and RL-Zoo's ``noise_std`` use 0.1).
+        noise_type: "normal" (independent Gaussian noise every step, the paper's) or
+            "ornstein-uhlenbeck" (noise correlated in time, as DDPG's and RL-Zoo's
+            MountainCarContinuous setting: ``x <- x - noise_theta x dt + action_noise
+            sqrt(dt) N(0, 1)`` per env, reset to 0 when its episode ends; SB3's
+            ``OrnsteinUhlenbeckActionNoise`` with its defaults theta 0.15, dt 0.01).
+        noise_theta: the Ornstein-Uhlenbeck process's mean reversion rate, > 0.
+        noise_dt: the Ornstein-Uhlenbeck process's time step, > 0.
         net_arch: hidden layer sizes of the actor and of each critic.
         activation: hidden activation ("relu", "tanh", ...).
         max_grad_norm: gradient norm clip of the actor and of the critics, > 0
@@ -118,6 +128,9 @@ class TD3Config:
     target_policy_noise: float = 0.2
     target_noise_clip: float = 0.5
     action_noise: float = 0.1
+    noise_type: str = "normal"
+    noise_theta: float = 0.15
+    noise_dt: float = 1e-2
     net_arch: list[int] = dataclasses.field(default_factory=lambda: [400, 300])
     activation: str = "relu"
     max_grad_norm: float = math.inf
@@ -139,6 +152,9 @@ class TD3Config:
         check_positive("policy_delay", self.policy_delay, integer=True)
         for name in ("target_policy_noise", "target_noise_clip", "action_noise"):
             setattr(self, name, check_positive(name, getattr(self, name), allow_zero=True))
+        check_choice("noise_type", self.noise_type, NOISE_TYPES)
+        check_positive("noise_theta", self.noise_theta)
+        check_positive("noise_dt", self.noise_dt)
         self.net_arch = check_hidden("net_arch", self.net_arch)
         common.check_clip("max_grad_norm", self.max_grad_norm)
         check_positive("num_envs", self.num_envs, integer=True)
@@ -269,6 +285,7 @@ class TD3:
             [self.q, self.actor], [self.q_target, self.actor_target], c.tau
         )
         self.rng = np.random.default_rng(np.random.SeedSequence([self.seed, 0x7D31]))
+        self._ou: np.ndarray | None = None  # the Ornstein-Uhlenbeck noise's values, (B, A)
         self.gen = torch.Generator(device=self.device)
         self.gen.manual_seed(int(np.random.SeedSequence([self.seed, 0x7D32]).generate_state(1)[0]))
         self.buffer = ReplayBuffer(
@@ -334,11 +351,26 @@ class TD3:
             return self.actor(self.runner.packer.to_tensor(packed, self.device)).cpu().numpy()
 
     def _explore(self, mu: np.ndarray) -> np.ndarray:
-        """``clip(mu + N(0, action_noise^2), -1, 1)`` (``mu`` itself without noise)."""
-        sigma = self.config.action_noise
+        """``clip(mu + noise, -1, 1)``: Gaussian ``N(0, action_noise^2)``, or the next value
+        of each env's Ornstein-Uhlenbeck process (``noise_type``); ``mu`` without noise."""
+        c = self.config
+        sigma = c.action_noise
         if sigma == 0:
             return mu
-        return np.clip(mu + self.rng.normal(0.0, sigma, mu.shape), -1.0, 1.0)
+        if c.noise_type == "normal":
+            return np.clip(mu + self.rng.normal(0.0, sigma, mu.shape), -1.0, 1.0)
+        x = self._ou_state(mu.shape)
+        x += -c.noise_theta * x * c.noise_dt + sigma * math.sqrt(c.noise_dt) * self.rng.normal(
+            0.0, 1.0, mu.shape
+        )
+        return np.clip(mu + x, -1.0, 1.0)
+
+    def _ou_state(self, shape: tuple[int, ...]) -> np.ndarray:
+        """The Ornstein-Uhlenbeck processes' values ``(B, A)``, zero at the start (and after a
+        resume, whose episodes restart too)."""
+        if self._ou is None or self._ou.shape != shape:
+            self._ou = np.zeros(shape)
+        return self._ou
 
     def act(self, obs: Any, deterministic: bool = True) -> np.ndarray:
         """The action for one observation: ``mu(s)`` rescaled, or with exploration noise."""
@@ -394,6 +426,8 @@ class TD3:
         _, reward, term, trunc, real_next, _, rows = runner.step(
             self.to_env_action(squashed), wall0
         )
+        if self._ou is not None:  # a finished episode's process restarts at 0
+            self._ou[np.asarray(term) | np.asarray(trunc)] = 0.0
         self.buffer.add(obs, squashed, reward, real_next, term, trunc, c.gamma, check=False)
         g = self.core.stored()
         if g:

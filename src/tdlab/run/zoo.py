@@ -61,7 +61,7 @@ noise_clip
 noise_type, noise_std       td3                 ``action_noise = noise_std`` for ``normal``
                                                 (tdlab scales it by the action half-range,
                                                 RL-Zoo does not: equal for actions in [-1, 1]);
-                                                ``ornstein-uhlenbeck``: Gaussian + a warning;
+                                                ``ornstein-uhlenbeck``: ``noise_type`` too;
                                                 no noise_type: ``action_noise = 0``, as RL-Zoo
                                                 runs it; elsewhere: a warning
 normalize                   ppo a2c             ``norm_obs`` / ``norm_reward`` (True: both; a
@@ -789,10 +789,7 @@ def _td3_noise(e: _Entry, raw: Mapping[str, Any], hyper: dict[str, Any]) -> None
     x = float(e.number("noise_std", std))
     kind_text = str(kind).strip()
     if "ornstein-uhlenbeck" in kind_text:
-        e.warnings.append(
-            f"noise_type = {kind!r}: tdlab's td3 adds Gaussian noise; using a Gaussian of "
-            f"std {x:g} instead."
-        )
+        hyper["noise_type"] = "ornstein-uhlenbeck"  # SB3's theta 0.15 and dt 0.01: tdlab's too
     elif "normal" not in kind_text:
         raise ConfigError(
             f"{e.where('noise_type')} is {kind!r}; RL-Zoo knows 'normal' and 'ornstein-uhlenbeck'."
