@@ -1,4 +1,5 @@
-"""What the side-by-side benchmarks share: SB3's evaluate-and-stop callback, timers, table cells.
+"""What the side-by-side benchmarks share: SB3's defaults and model set-up, its
+evaluate-and-stop callback, timers, table cells.
 
 The callback evaluates a Stable-Baselines3 model exactly as tdlab's harness
 evaluates a tdlab run (``evaluate_gym`` with the episode seeds of
@@ -16,6 +17,72 @@ from typing import Any
 import numpy as np
 
 from tdlab.run.evaluate import eval_rng, evaluate_gym
+
+#: Stable-Baselines3's SAC and TD3 defaults under tdlab's names, written out so that a
+#: benchmark hands both libraries every value explicitly (SB3 2.x ``SAC.__init__`` /
+#: ``TD3.__init__``; ``net_arch`` is the policy's default for both actor and critics).
+#: A benchmark's own settings (an RL-Zoo entry) go on top: ``{**SB3_DEFAULTS[algo], **zoo}``.
+SB3_DEFAULTS: dict[str, dict[str, Any]] = {
+    "sac": {
+        "learning_rate": 3e-4,
+        "buffer_size": 1_000_000,
+        "learning_starts": 100,
+        "batch_size": 256,
+        "tau": 0.005,
+        "gamma": 0.99,
+        "train_freq": 1,
+        "gradient_steps": 1,
+        "ent_coef": "auto",
+        "target_update_interval": 1,
+        "net_arch": [256, 256],
+    },
+    "td3": {
+        "learning_rate": 1e-3,
+        "buffer_size": 1_000_000,
+        "learning_starts": 100,
+        "batch_size": 256,
+        "tau": 0.005,
+        "gamma": 0.99,
+        "train_freq": 1,
+        "gradient_steps": 1,
+        "policy_delay": 2,
+        "target_policy_noise": 0.2,
+        "target_noise_clip": 0.5,
+        "net_arch": [400, 300],
+    },
+}
+
+
+def sb3_offpolicy_model(algo: str, env: Any, hyper: dict[str, Any], seed: int) -> Any:
+    """An SB3 SAC or TD3 model on ``env`` (an id or an env) from tdlab-named settings.
+
+    ``net_arch`` becomes ``policy_kwargs``; TD3's ``action_noise`` (a standard deviation
+    as a fraction of the half-range, tdlab's convention) becomes SB3's
+    ``NormalActionNoise``. One torch thread and the CPU, as tdlab's side runs.
+    """
+    import gymnasium as gym
+    import torch
+    from stable_baselines3 import SAC, TD3
+    from stable_baselines3.common.noise import NormalActionNoise
+
+    torch.set_num_threads(1)
+    hyper = dict(hyper)
+    arch = hyper.pop("net_arch")
+    env = gym.make(env) if isinstance(env, str) else env
+    if algo == "td3" and "action_noise" in hyper:
+        n = int(np.prod(env.action_space.shape))
+        sigma = hyper.pop("action_noise")
+        hyper["action_noise"] = NormalActionNoise(np.zeros(n), sigma * np.ones(n))
+    cls = {"sac": SAC, "td3": TD3}[algo]
+    return cls(
+        "MlpPolicy",
+        env,
+        policy_kwargs={"net_arch": arch},
+        seed=seed,
+        device="cpu",
+        verbose=0,
+        **hyper,
+    )
 
 
 def eval_stop(
@@ -95,3 +162,46 @@ def span(xs: list, fmt: str) -> str:
     if not xs:
         return "-"
     return f"{fmt.format(np.median(xs))} ({fmt.format(min(xs))}-{fmt.format(max(xs))})"
+
+
+def run_to_target(
+    model: Any,
+    env_id: str,
+    seed: int,
+    *,
+    eval_freq: int,
+    episodes: int,
+    target: float,
+    budget: int,
+    max_steps: int,
+    who: str,
+    cast: Callable[[Any], Any] = lambda a: a,
+) -> dict[str, Any]:
+    """Train an SB3 model to ``target`` (or ``budget`` steps) with :func:`eval_stop`'s
+    evaluations, timing its updates, its action sampling and the env apart.
+
+    Returns the row the side-by-side tables print: steps and training seconds to the
+    target (None if missed), training seconds (evaluations excluded), steps per second,
+    and each timed part's share of the training time. ``cast`` as :func:`eval_stop`'s.
+    """
+    timers = Timers()
+    model.train = timers.wrap("update", model.train)
+    model._sample_action = timers.wrap("act", model._sample_action)
+    venv = model.get_env()
+    assert venv is not None
+    venv.step = timers.wrap("env", venv.step)
+    cb = eval_stop(env_id, seed, eval_freq, episodes, target, max_steps, cast)
+    cb.start()
+    t0 = cb.t0
+    model.learn(total_timesteps=budget, callback=cb)
+    train_s = time.perf_counter() - t0 - cb.eval_s
+    return {
+        "who": who,
+        "seed": seed,
+        "steps_to_target": None if cb.hit is None else cb.hit[0],
+        "time_to_target_s": None if cb.hit is None else cb.hit[1],
+        "train_s": train_s,
+        "steps": int(model.num_timesteps),
+        "steps_per_s": model.num_timesteps / train_s,
+        **timers.shares(train_s),
+    }

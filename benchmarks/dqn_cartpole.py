@@ -34,7 +34,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
-from _sb3 import eval_stop, span  # noqa: E402  (benchmarks/_sb3.py)
+from _sb3 import run_to_target, span  # noqa: E402  (benchmarks/_sb3.py)
 
 import tdlab  # noqa: E402
 from tdlab.presets import get_preset  # noqa: E402
@@ -112,21 +112,18 @@ def sb3_run(seed: int, net_arch: list[int] | None = None) -> dict:
         verbose=0,
         **ZOO,
     )
-    cb = eval_stop(ENV, seed, EVAL_FREQ, EVAL_EPISODES, TARGET, 500, cast=int)
-    cb.start()
-    t0 = cb.t0
-    model.learn(total_timesteps=BUDGET, callback=cb)
-    train_s = time.perf_counter() - t0 - cb.eval_s
-    return {
-        "who": "sb3 zoo",
-        "seed": seed,
-        "steps_to_target": None if cb.hit is None else cb.hit[0],
-        "time_to_target_s": None if cb.hit is None else cb.hit[1],
-        "train_s": train_s,
-        "steps": int(model.num_timesteps),
-        "steps_per_s": model.num_timesteps / train_s,
-        "update_share": None,
-    }
+    return run_to_target(
+        model,
+        ENV,
+        seed,
+        eval_freq=EVAL_FREQ,
+        episodes=EVAL_EPISODES,
+        target=TARGET,
+        budget=BUDGET,
+        max_steps=500,
+        who="sb3 zoo",
+        cast=int,
+    )
 
 
 def main() -> None:

@@ -49,7 +49,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
-from _sb3 import Timers  # noqa: E402  (benchmarks/_sb3.py)
+from _sb3 import SB3_DEFAULTS, Timers, sb3_offpolicy_model  # noqa: E402  (benchmarks/_sb3.py)
 
 import tdlab  # noqa: E402
 from tdlab.run.zoo import zoo_config  # noqa: E402
@@ -60,42 +60,14 @@ LEARNING_STARTS = 1000
 PPO_ENVS = 16
 OBS_DIM, ACT_DIM = 17, 6  # HalfCheetah-v5
 
-# SB3's defaults for what the zoo entries leave out (SAC, TD3), written out so that
-# both libraries get every value explicitly.
-SAC_DEFAULTS: dict[str, Any] = {
-    "learning_rate": 3e-4,
-    "buffer_size": 1_000_000,
-    "batch_size": 256,
-    "tau": 0.005,
-    "gamma": 0.99,
-    "train_freq": 1,
-    "gradient_steps": 1,
-    "ent_coef": "auto",
-    "target_update_interval": 1,
-    "net_arch": [256, 256],
-}
-TD3_DEFAULTS: dict[str, Any] = {
-    "learning_rate": 1e-3,
-    "buffer_size": 1_000_000,
-    "batch_size": 256,
-    "tau": 0.005,
-    "gamma": 0.99,
-    "train_freq": 1,
-    "gradient_steps": 1,
-    "policy_delay": 2,
-    "target_policy_noise": 0.2,
-    "target_noise_clip": 0.5,
-    "net_arch": [400, 300],
-}
-
 
 def settings(algo: str) -> dict[str, Any]:
     """tdlab's hyperparameters for ``algo``: the zoo entry over SB3's defaults, plus our two changes."""
     zoo = dict(zoo_config(algo, ZOO_ENTRY).hyperparameters)
     if algo == "sac":
-        return {**SAC_DEFAULTS, **zoo, "learning_starts": LEARNING_STARTS}
+        return {**SB3_DEFAULTS["sac"], **zoo, "learning_starts": LEARNING_STARTS}
     if algo == "td3":
-        return {**TD3_DEFAULTS, **zoo, "learning_starts": LEARNING_STARTS}
+        return {**SB3_DEFAULTS["td3"], **zoo, "learning_starts": LEARNING_STARTS}
     return {**zoo, "num_envs": PPO_ENVS, "vectorization": "sync"}
 
 
@@ -236,27 +208,7 @@ def tdlab_offpolicy(algo: str, seed: int, window: int) -> dict:
 
 def sb3_offpolicy(algo: str, seed: int, window: int) -> dict:
     """SB3: the same warm-up and window; ``learn`` twice, the second one timed."""
-    import gymnasium as gym
-    import torch
-    from stable_baselines3 import SAC, TD3
-    from stable_baselines3.common.noise import NormalActionNoise
-
-    torch.set_num_threads(1)
-    hyper = settings(algo)
-    arch = hyper.pop("net_arch")
-    if algo == "td3":
-        sigma = hyper.pop("action_noise")
-        hyper["action_noise"] = NormalActionNoise(np.zeros(ACT_DIM), sigma * np.ones(ACT_DIM))
-    cls = SAC if algo == "sac" else TD3
-    model = cls(
-        "MlpPolicy",
-        gym.make(ENV),
-        policy_kwargs={"net_arch": arch},
-        seed=seed,
-        device="cpu",
-        verbose=0,
-        **hyper,
-    )
+    model = sb3_offpolicy_model(algo, ENV, settings(algo), seed)
     model.learn(total_timesteps=LEARNING_STARTS)  # SB3 trains once num_timesteps > learning_starts
     timers = Timers()
     venv = model.get_env()

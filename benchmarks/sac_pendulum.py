@@ -29,8 +29,6 @@ import argparse
 import json
 import sys
 import tempfile
-import time
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -39,7 +37,13 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
-from _sb3 import eval_stop, span  # noqa: E402  (benchmarks/_sb3.py)
+from _sb3 import (  # noqa: E402  (benchmarks/_sb3.py)
+    SB3_DEFAULTS,
+    Timers,
+    run_to_target,
+    sb3_offpolicy_model,
+    span,
+)
 
 import tdlab  # noqa: E402
 from tdlab.presets import get_preset  # noqa: E402
@@ -49,40 +53,6 @@ TARGET, EVAL_FREQ, EVAL_EPISODES, BUDGET = -200.0, 2000, 10, 20_000
 ZOO: dict[str, Any] = {
     "learning_rate": 1e-3
 }  # rl-zoo hyperparams/sac.yml, Pendulum-v1; SB3 defaults otherwise
-SB3_DEFAULTS: dict[str, Any] = {
-    "buffer_size": 1_000_000,
-    "learning_starts": 100,
-    "batch_size": 256,
-    "tau": 0.005,
-    "gamma": 0.99,
-    "train_freq": 1,
-    "gradient_steps": 1,
-    "ent_coef": "auto",
-    "target_update_interval": 1,
-    "net_arch": [256, 256],
-}
-
-
-class Timers:
-    """Seconds spent inside wrapped callables, by name."""
-
-    def __init__(self) -> None:
-        self.spent: dict[str, float] = {}
-
-    def wrap(self, name: str, fn: Callable[..., Any]) -> Callable[..., Any]:
-        self.spent.setdefault(name, 0.0)
-
-        def timed(*args: Any, **kwargs: Any) -> Any:
-            t = time.perf_counter()
-            try:
-                return fn(*args, **kwargs)
-            finally:
-                self.spent[name] += time.perf_counter() - t
-
-        return timed
-
-    def shares(self, train_s: float) -> dict[str, float]:
-        return {f"{k}_share": v / train_s for k, v in self.spent.items()}
 
 
 def tdlab_run(seed: int, hyper: dict, label: str) -> dict:
@@ -128,43 +98,18 @@ def tdlab_run(seed: int, hyper: dict, label: str) -> dict:
 
 
 def sb3_run(seed: int) -> dict:
-    import gymnasium as gym
-    import torch
-    from stable_baselines3 import SAC
-
-    torch.set_num_threads(1)
-    hyper = {**SB3_DEFAULTS, **ZOO}
-    arch = hyper.pop("net_arch")
-    model = SAC(
-        "MlpPolicy",
-        gym.make(ENV),
-        policy_kwargs={"net_arch": arch},
-        seed=seed,
-        device="cpu",
-        verbose=0,
-        **hyper,
+    model = sb3_offpolicy_model("sac", ENV, {**SB3_DEFAULTS["sac"], **ZOO}, seed)
+    return run_to_target(
+        model,
+        ENV,
+        seed,
+        eval_freq=EVAL_FREQ,
+        episodes=EVAL_EPISODES,
+        target=TARGET,
+        budget=BUDGET,
+        max_steps=200,
+        who="sb3 zoo",
     )
-    timers = Timers()
-    model.train = timers.wrap("update", model.train)  # type: ignore[method-assign]
-    model._sample_action = timers.wrap("act", model._sample_action)  # type: ignore[method-assign]
-    venv = model.get_env()
-    assert venv is not None
-    venv.step = timers.wrap("env", venv.step)  # type: ignore[method-assign]
-    cb = eval_stop(ENV, seed, EVAL_FREQ, EVAL_EPISODES, TARGET, 200)
-    cb.start()
-    t0 = cb.t0
-    model.learn(total_timesteps=BUDGET, callback=cb)
-    train_s = time.perf_counter() - t0 - cb.eval_s
-    return {
-        "who": "sb3 zoo",
-        "seed": seed,
-        "steps_to_target": None if cb.hit is None else cb.hit[0],
-        "time_to_target_s": None if cb.hit is None else cb.hit[1],
-        "train_s": train_s,
-        "steps": int(model.num_timesteps),
-        "steps_per_s": model.num_timesteps / train_s,
-        **timers.shares(train_s),
-    }
 
 
 def main() -> None:
@@ -188,7 +133,7 @@ def main() -> None:
         if have_sb3:
             rows.append(sb3_run(seed))
             print(rows[-1], file=sys.stderr)
-        rows.append(tdlab_run(seed, {**SB3_DEFAULTS, **ZOO}, "tdlab zoo"))
+        rows.append(tdlab_run(seed, {**SB3_DEFAULTS["sac"], **ZOO}, "tdlab zoo"))
         print(rows[-1], file=sys.stderr)
         rows.append(tdlab_run(seed, preset, "tdlab preset"))
         print(rows[-1], file=sys.stderr)

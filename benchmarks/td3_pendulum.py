@@ -41,7 +41,13 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
-from _sb3 import Timers, eval_stop, span  # noqa: E402  (benchmarks/_sb3.py)
+from _sb3 import (  # noqa: E402  (benchmarks/_sb3.py)
+    SB3_DEFAULTS,
+    Timers,
+    run_to_target,
+    sb3_offpolicy_model,
+    span,
+)
 
 import tdlab  # noqa: E402
 from tdlab.presets import get_preset  # noqa: E402
@@ -58,14 +64,6 @@ ZOO: dict[str, Any] = {
     "train_freq": 1,
     "learning_rate": 1e-3,
     "net_arch": [400, 300],
-}
-#: SB3's TD3 defaults for the rest.
-SB3_DEFAULTS: dict[str, Any] = {
-    "batch_size": 256,
-    "tau": 0.005,
-    "policy_delay": 2,
-    "target_policy_noise": 0.2,
-    "target_noise_clip": 0.5,
 }
 
 
@@ -112,48 +110,18 @@ def tdlab_run(seed: int, hyper: dict, label: str) -> dict:
 
 
 def sb3_run(seed: int) -> dict:
-    import gymnasium as gym
-    import torch
-    from stable_baselines3 import TD3
-    from stable_baselines3.common.noise import NormalActionNoise
-
-    torch.set_num_threads(1)
-    hyper = {**SB3_DEFAULTS, **ZOO}
-    arch = hyper.pop("net_arch")
-    sigma = hyper.pop("action_noise")
-    env = gym.make(ENV)
-    n = int(np.prod(env.action_space.shape))
-    model = TD3(
-        "MlpPolicy",
-        env,
-        action_noise=NormalActionNoise(np.zeros(n), sigma * np.ones(n)),
-        policy_kwargs={"net_arch": arch},
-        seed=seed,
-        device="cpu",
-        verbose=0,
-        **hyper,
+    model = sb3_offpolicy_model("td3", ENV, {**SB3_DEFAULTS["td3"], **ZOO}, seed)
+    return run_to_target(
+        model,
+        ENV,
+        seed,
+        eval_freq=EVAL_FREQ,
+        episodes=EVAL_EPISODES,
+        target=TARGET,
+        budget=BUDGET,
+        max_steps=200,
+        who="sb3 zoo",
     )
-    timers = Timers()
-    model.train = timers.wrap("update", model.train)  # type: ignore[method-assign]
-    model._sample_action = timers.wrap("act", model._sample_action)  # type: ignore[method-assign]
-    venv = model.get_env()
-    assert venv is not None
-    venv.step = timers.wrap("env", venv.step)  # type: ignore[method-assign]
-    cb = eval_stop(ENV, seed, EVAL_FREQ, EVAL_EPISODES, TARGET, 200)
-    cb.start()
-    t0 = cb.t0
-    model.learn(total_timesteps=BUDGET, callback=cb)
-    train_s = time.perf_counter() - t0 - cb.eval_s
-    return {
-        "who": "sb3 zoo",
-        "seed": seed,
-        "steps_to_target": None if cb.hit is None else cb.hit[0],
-        "time_to_target_s": None if cb.hit is None else cb.hit[1],
-        "train_s": train_s,
-        "steps": int(model.num_timesteps),
-        "steps_per_s": model.num_timesteps / train_s,
-        **timers.shares(train_s),
-    }
 
 
 def update_cost(reps: int = 3, updates: int = 100) -> None:
@@ -222,7 +190,7 @@ def main() -> None:
         if have_sb3:
             rows.append(sb3_run(seed))
             print(rows[-1], file=sys.stderr)
-        rows.append(tdlab_run(seed, {**SB3_DEFAULTS, **ZOO}, "tdlab zoo"))
+        rows.append(tdlab_run(seed, {**SB3_DEFAULTS["td3"], **ZOO}, "tdlab zoo"))
         print(rows[-1], file=sys.stderr)
         rows.append(tdlab_run(seed, preset, "tdlab preset"))
         print(rows[-1], file=sys.stderr)

@@ -34,7 +34,6 @@ import csv
 import json
 import sys
 import tempfile
-import time
 from pathlib import Path
 from typing import Any
 
@@ -43,7 +42,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
-from _sb3 import eval_stop, span  # noqa: E402  (benchmarks/_sb3.py)
+from _sb3 import run_to_target, span  # noqa: E402  (benchmarks/_sb3.py)
 
 import tdlab  # noqa: E402
 from tdlab.presets import get_preset  # noqa: E402
@@ -119,20 +118,19 @@ def sb3_race_run(seed: int) -> dict[str, Any]:
         verbose=0,
         **settings,
     )
-    cb = eval_stop(RACE_ENV, seed, RACE_FREQ, RACE_EPISODES, RACE_TARGET, 1000, cast=int)
-    cb.start()
-    t0 = cb.t0
-    model.learn(total_timesteps=RACE_BUDGET, callback=cb)
-    train_s = time.perf_counter() - t0 - cb.eval_s
-    return {
-        "who": "sb3 zoo",
-        "seed": seed,
-        "steps_to_target": None if cb.hit is None else cb.hit[0],
-        "time_to_target_s": None if cb.hit is None else cb.hit[1],
-        "steps": int(model.num_timesteps),
-        "train_s": train_s,
-        "settings": settings | {"net_arch": list(zoo["net_arch"])},
-    }
+    row = run_to_target(
+        model,
+        RACE_ENV,
+        seed,
+        eval_freq=RACE_FREQ,
+        episodes=RACE_EPISODES,
+        target=RACE_TARGET,
+        budget=RACE_BUDGET,
+        max_steps=1000,
+        who="sb3 zoo",
+        cast=int,
+    )
+    return row | {"settings": settings | {"net_arch": list(zoo["net_arch"])}}
 
 
 #: The RL-Zoo DQN keys SB3's constructor takes as they are (net_arch goes in policy_kwargs).
