@@ -338,25 +338,42 @@ def _bottom_layer(
             raise ConfigError(
                 f"--zoo and --preset {preset} both give the run's base settings; use one."
             )
-        if algo is None or env is None:
-            raise ConfigError("--zoo needs ALGO and ENV_ID to find the RL-Zoo entry.")
-        from tdlab.run.zoo import zoo_config
-
-        z = zoo_config(str(algo), str(env), None if zoo is True else zoo)  # type: ignore[arg-type]
-        for warning in z.warnings:
-            log.warning(f"--zoo: {warning}")
-        log.info(
-            f"RL-Zoo settings of {z.algo} on {z.entry} ({z.source}): "
-            f"{len(z.hyperparameters)} hyperparameter{'s' if len(z.hyperparameters) != 1 else ''}"
-            + (f", {z.steps:,} steps" if z.steps else "")
-        )
         base.pop("preset", None)
-        out: dict[str, Any] = {"hyperparameters": dict(z.hyperparameters)}
-        if z.env_kwargs:
-            out["env_kwargs"] = dict(z.env_kwargs)
-        if z.steps:
-            out["steps"] = z.steps
-        return out
+        return _zoo_layer(algo, env, None if zoo is True else zoo)  # type: ignore[arg-type]
+    return _preset_layer(base, algo, env, preset, has_file)
+
+
+def _zoo_layer(algo: Any, env: Any, path: str | Path | None) -> dict[str, Any]:
+    """RL-Zoo's entry for ``algo`` on ``env`` (from ``path``, or the installed rl-zoo3) as
+    run config keys; its unsupported keys are logged as warnings, one line each."""
+    if algo is None or env is None:
+        raise ConfigError("--zoo needs ALGO and ENV_ID to find the RL-Zoo entry.")
+    from tdlab.run.zoo import zoo_config
+
+    z = zoo_config(str(algo), str(env), path)
+    for warning in z.warnings:
+        log.warning(f"--zoo: {warning}")
+    log.info(
+        f"RL-Zoo settings of {z.algo} on {z.entry} ({z.source}): "
+        f"{len(z.hyperparameters)} hyperparameter{'s' if len(z.hyperparameters) != 1 else ''}"
+        + (f", {z.steps:,} steps" if z.steps else "")
+    )
+    out: dict[str, Any] = {"hyperparameters": dict(z.hyperparameters)}
+    if z.env_kwargs:
+        out["env_kwargs"] = dict(z.env_kwargs)
+    if z.steps:
+        out["steps"] = z.steps
+    return out
+
+
+def _preset_layer(
+    base: dict[str, Any], algo: Any, env: Any, preset: str | None, has_file: bool
+) -> dict[str, Any]:
+    """The preset's run config keys: the one named (``preset``), the one a config file
+    names (``has_file``, ``preset`` unset or auto), or the pair's own (auto); none for
+    ``none``. Sets ``base["preset"]`` (and a missing ALGO/ENV) from the preset applied."""
+    from tdlab import presets
+
     named = base.get("preset")
     if preset is None or (preset == presets.AUTO and has_file):
         preset = named  # a config file applies the preset it names, and only that one
