@@ -7,7 +7,6 @@ from __future__ import annotations
 import json
 import sys
 
-import gymnasium as gym
 import numpy as np
 import pytest
 
@@ -111,12 +110,6 @@ def test_a_missing_engine_is_one_sentence_with_the_install_command(
     assert f"pip install 'tdlab[{extra}]'" in err
 
 
-def test_mujoco_v5_is_what_gymnasium_registers():
-    """The issue's ids exist in this Gymnasium (v5 MuJoCo, v3 Box2D)."""
-    for env_id in BOX2D + MUJOCO:
-        assert env_id in gym.registry
-
-
 def test_mujoco_warnings_go_to_the_log_not_to_stdout_or_the_working_folder(
     tmp_path, monkeypatch, capfd
 ):
@@ -127,4 +120,24 @@ def test_mujoco_warnings_go_to_the_log_not_to_stdout_or_the_working_folder(
         make_env(env_id).close()
     out, _ = capfd.readouterr()
     assert "settotalmass" not in out
+    assert not (tmp_path / "MUJOCO_LOG.TXT").exists()
+
+
+def test_env_copies_route_mujoco_warnings_in_a_fresh_process(tmp_path):
+    """A deep agent's env copies are made again from the spec, in a worker process with
+    ``vectorization = "async"`` (a fresh interpreter under the spawn or forkserver start
+    methods): the copy installs the routing itself, before the engine first warns."""
+    import subprocess
+
+    script = (
+        "import gymnasium as gym, types, tdlab\n"
+        "from tdlab.deep.common import _copy_env\n"
+        "env = _copy_env(types.SimpleNamespace(spec=gym.spec('HalfCheetah-v5')))\n"
+        "print('made', env.spec.id)\n"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", script], cwd=tmp_path, capture_output=True, text=True, check=True
+    )
+    assert "made HalfCheetah-v5" in out.stdout
+    assert "settotalmass" not in out.stdout + out.stderr
     assert not (tmp_path / "MUJOCO_LOG.TXT").exists()

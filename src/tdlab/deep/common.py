@@ -317,8 +317,12 @@ def _copy_env(env: Any) -> Any:
 
     import gymnasium as gym
 
+    from tdlab.envs.engine_log import is_mujoco_spec, route_mujoco_warnings
+
     spec = getattr(env, "spec", None)
     if spec is not None:
+        if is_mujoco_spec(spec):  # also in an async worker process
+            route_mujoco_warnings()
         try:
             return gym.make(spec)
         except Exception:  # a spec that cannot be remade (wrappers added by hand)

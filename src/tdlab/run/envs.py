@@ -19,6 +19,7 @@ from __future__ import annotations
 import re
 from typing import Any
 
+from tdlab.envs.engine_log import route_mujoco_warnings
 from tdlab.errors import (
     ConfigError,
     MissingDependencyError,
@@ -82,41 +83,6 @@ def _family(spec: Any) -> str | None:
     ep = getattr(spec, "entry_point", None)
     m = re.match(r"gymnasium\.envs\.(\w+)\.", ep) if isinstance(ep, str) else None
     return m.group(1) if m is not None and m.group(1) in GYMNASIUM_FAMILIES else None
-
-
-#: MuJoCo warnings already reported (each distinct text once per process).
-_MUJOCO_SEEN: set[str] = set()
-
-
-def route_mujoco_warnings() -> None:
-    """Send MuJoCo's engine warnings to the ``tdlab.run`` log, each distinct text once.
-
-    By default the engine prints every warning to stdout and appends it to
-    ``MUJOCO_LOG.TXT`` in the working directory, which litters a user's folder and a
-    ``--json`` stdout. MuJoCo 4 warns, on every env made, that Gymnasium's own XML uses
-    the deprecated ``settotalmass`` compiler attribute: that one goes to the debug log
-    (it is Gymnasium's to fix, and the model compiles the same); others are warnings.
-    """
-    try:
-        import mujoco
-    except ImportError:
-        return
-    setter = getattr(mujoco, "set_mju_user_warning", None)
-    if setter is None:
-        return
-    import logging
-
-    logger = logging.getLogger("tdlab.run")
-
-    def on_warning(msg: str) -> None:
-        text = str(msg).strip()
-        if text in _MUJOCO_SEEN:
-            return
-        _MUJOCO_SEEN.add(text)
-        level = logging.DEBUG if "settotalmass" in text else logging.WARNING
-        logger.log(level, f"MuJoCo: {text}")
-
-    setter(on_warning)
 
 
 def missing_extra(env_id: str, spec: Any) -> MissingDependencyError | None:
