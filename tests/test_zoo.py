@@ -140,17 +140,53 @@ def test_sac_entry() -> None:
         "gamma": 0.9999,
         "tau": 0.01,
         "learning_starts": 0,
+        "use_sde": True,
+        "log_std_init": -3.67,
         "net_arch": [64, 64],
+        "use_expln": True,
     }
-    assert keys(z.warnings) == [
-        "learning_rate",
-        "use_sde",
-        "normalize",
-        "policy_kwargs.log_std_init",
-        "policy_kwargs.use_expln",
-    ]
+    assert keys(z.warnings) == ["learning_rate", "normalize"]
     assert "no learning-rate schedule" in z.warnings[0] and "0.00073" in z.warnings[0]
     assert "lr_schedule" not in z.hyperparameters
+
+
+def test_gsde_keys_map_for_sac_and_warn_elsewhere(tmp_path) -> None:
+    """use_sde, sde_sample_freq, use_sde_at_warmup and policy_kwargs' log_std_init and
+    use_expln are SACConfig's (gSDE); PPO and TD3 have no gSDE: a warning each."""
+    entry = (
+        "Sde-v0:\n  use_sde: True\n  sde_sample_freq: 8\n  use_sde_at_warmup: True\n"
+        '  policy_kwargs: "dict(log_std_init=-2, use_expln=False)"\n'
+    )
+    for algo in ("sac", "ppo", "td3"):
+        (tmp_path / f"{algo}.yml").write_text(entry)
+    z = zoo_config("sac", "Sde-v0", path=tmp_path)
+    assert z.hyperparameters == {
+        "use_sde": True,
+        "sde_sample_freq": 8,
+        "use_sde_at_warmup": True,
+        "log_std_init": -2.0,
+        "use_expln": False,
+    }
+    assert z.warnings == []
+    pytest.importorskip("torch")
+    from tdlab.deep.sac import SACConfig
+
+    c = SACConfig(**z.hyperparameters)
+    assert (c.use_sde, c.sde_sample_freq, c.use_sde_at_warmup) == (True, 8, True)
+    ppo = zoo_config("ppo", "Sde-v0", path=tmp_path)
+    assert keys(ppo.warnings) == [
+        "use_sde",
+        "sde_sample_freq",
+        "use_sde_at_warmup",
+        "policy_kwargs.use_expln",
+    ]
+    assert "gSDE) for sac only" in ppo.warnings[0]
+    td3 = zoo_config("td3", "Sde-v0", path=tmp_path)
+    assert keys(td3.warnings)[:3] == ["use_sde", "sde_sample_freq", "use_sde_at_warmup"]
+    assert "policy_kwargs.log_std_init" in keys(td3.warnings)
+    (tmp_path / "sac.yml").write_text("Bad-v0:\n  sde_sample_freq: 2.5\n")
+    with pytest.raises(ConfigError, match="sde_sample_freq"):
+        zoo_config("sac", "Bad-v0", path=tmp_path)
 
 
 def test_sac_episode_train_freq_and_unequal_net_arch() -> None:

@@ -41,6 +41,19 @@ The pieces and the details that change results:
 * **Warm-up**: the first ``learning_starts`` env steps act uniformly at random in
   the action box (SB3 samples the action space); gradient steps start once that
   many transitions are stored, ``gradient_steps`` every ``train_freq`` vector steps.
+* **gSDE** (``use_sde``; Raffin, Kober & Stulp 2021, "Smooth Exploration for Robotic
+  Reinforcement Learning", arXiv:2005.05719, as SB3's SAC defines it): :class:`GSDEActor`.
+  The noise is ``z(s) @ theta`` with ``z`` the actor's last hidden features and
+  ``theta ~ N(0, std^2)`` an ``(F, A)`` exploration matrix per env, drawn at the start
+  of every burst of ``train_freq`` steps (and every ``sde_sample_freq`` steps inside it,
+  SB3's ``collect_rollouts``) and kept in checkpoints; ``std`` is ``exp`` (or
+  :func:`expln`) of a learned ``log_std`` matrix (not clamped, as SB3), the mean is
+  clipped to ``[-2, 2]``, and ``log pi`` is that of ``u ~ N(mean, (z^2) @ (std^2) +
+  1e-6)`` squashed. Each update draws one fresh matrix for the whole batch, used by the
+  actor's reparameterized sample (so ``log_std`` gets its gradient through it) and by
+  the target's sample at ``s'`` (SB3's ``reset_noise`` per gradient step). The features
+  ``z`` are not detached (SB3's SAC sets ``learn_features=True``). Warm-up stays uniform
+  unless ``use_sde_at_warmup``.
 
 The env-step bookkeeping, burst sampling, loss checks, the Polyak step and the replay
 and RNG parts of the checkpoint are :mod:`tdlab.deep.offpolicy`'s, shared with DQN
@@ -97,6 +110,10 @@ LOG_STD_MIN, LOG_STD_MAX = -20.0, 2.0
 CHECK_EVERY = offpolicy.CHECK_EVERY
 #: Kept importable from here (TD3 shares it).
 box_action_space = offpolicy.box_action_space
+#: gSDE's floor on the noise variance (SB3's ``StateDependentNoiseDistribution`` epsilon).
+SDE_EPS = 1e-6
+#: gSDE actor's mean bound: ``mu`` is clipped to ``[-2, 2]`` (SB3's ``clip_mean`` Hardtanh).
+SDE_CLIP_MEAN = 2.0
 _LOG2 = math.log(2.0)
 _HALF_LOG_2PI = 0.5 * math.log(2.0 * math.pi)
 
@@ -130,6 +147,19 @@ class SACConfig:
         device: "cpu", "cuda", "cuda:N", "mps" or "auto".
         torch_threads: torch intra-op threads (0: torch's default; 1 is fastest for
             small networks on a 2-core machine).
+        use_sde: explore with generalized state-dependent exploration (gSDE; Raffin, Kober
+            & Stulp 2021) instead of independent Gaussian noise at every step: the noise is
+            ``z(s) @ theta``, linear in the actor's last hidden features ``z(s)``, with an
+            exploration matrix ``theta`` held fixed between resamples.
+        sde_sample_freq: with ``use_sde``, vector env steps between two draws of the
+            exploration matrices (>= 1), or -1 for one draw at the start of each burst of
+            ``train_freq`` steps only (SB3's default).
+        log_std_init: with ``use_sde``, the initial value of every entry of the learned
+            ``log_std`` matrix (features x actions); unused without gSDE.
+        use_expln: with ``use_sde``, the std is ``expln(log_std)`` (``exp(x)`` for x <= 0,
+            ``log1p(x) + 1`` above, which grows slowly) instead of ``exp(log_std)``.
+        use_sde_at_warmup: with ``use_sde``, act with gSDE during the first
+            ``learning_starts`` steps instead of uniformly at random.
     """
 
     learning_rate: float = 3e-4
@@ -150,6 +180,11 @@ class SACConfig:
     vectorization: str = "sync"
     device: str = "cpu"
     torch_threads: int = 1
+    use_sde: bool = False
+    sde_sample_freq: int = -1
+    log_std_init: float = -3.0
+    use_expln: bool = False
+    use_sde_at_warmup: bool = False
 
     def __post_init__(self) -> None:
         check_positive("learning_rate", self.learning_rate)
@@ -181,6 +216,23 @@ class SACConfig:
             )
         check_choice("vectorization", self.vectorization, ("sync", "async"))
         check_positive("torch_threads", self.torch_threads, integer=True, allow_zero=True)
+        for flag in ("use_sde", "use_expln", "use_sde_at_warmup"):
+            if not isinstance(getattr(self, flag), (bool, np.bool_)):
+                raise ConfigError(f"{flag} must be true or false, got {getattr(self, flag)!r}.")
+            setattr(self, flag, bool(getattr(self, flag)))
+        f = self.sde_sample_freq
+        if isinstance(f, bool) or not isinstance(f, (int, np.integer)) or not (f == -1 or f >= 1):
+            raise ConfigError(
+                f"sde_sample_freq must be a whole number >= 1 (steps between draws of the "
+                f"exploration matrix) or -1 (one draw per burst of train_freq steps), got {f!r}."
+            )
+        self.sde_sample_freq = int(f)
+        x = self.log_std_init
+        if isinstance(x, bool) or not isinstance(x, (int, float, np.integer, np.floating)):
+            raise ConfigError(f"log_std_init must be a finite number, got {x!r}.")
+        if not math.isfinite(float(x)):
+            raise ConfigError(f"log_std_init must be a finite number, got {x!r}.")
+        self.log_std_init = float(x)
 
 
 def _ent_coef(value: Any) -> tuple[bool, float]:
@@ -234,6 +286,49 @@ def squashed_log_prob(
     if scale is not None:
         out = out - torch.log(torch.as_tensor(scale, dtype=u.dtype)).sum()
     return out
+
+
+def expln(x: torch.Tensor) -> torch.Tensor:
+    """gSDE's positive map of ``log_std``: ``exp(x)`` for ``x <= 0``, ``log1p(x) + 1`` above.
+
+    Continuous with slope 1 at 0, it keeps the std above zero like ``exp`` but grows only
+    logarithmically for ``x > 0`` (Raffin, Kober & Stulp 2021, arXiv:2005.05719; SB3's
+    ``use_expln``). Each branch sees only its own side of 0, so neither overflows and the
+    gradient stays finite everywhere.
+
+    >>> expln(torch.tensor([-1.0, 0.0, math.e - 1.0])).tolist()
+    [0.3678794503211975, 1.0, 2.0]
+    """
+    return torch.where(x <= 0, torch.exp(x.clamp(max=0.0)), torch.log1p(x.clamp(min=0.0)) + 1.0)
+
+
+def sde_variance(z: torch.Tensor, std: torch.Tensor) -> torch.Tensor:
+    """The variance ``(z^2) @ (std^2) + SDE_EPS`` of gSDE's noise ``z @ theta``.
+
+    With ``theta_ij ~ N(0, std_ij^2)`` independent, ``(z @ theta)_j = sum_i z_i theta_ij``
+    is Gaussian with variance ``sum_i z_i^2 std_ij^2``; :data:`SDE_EPS` keeps it above 0
+    where the features vanish (as SB3's ``StateDependentNoiseDistribution``).
+
+    Args:
+        z: features ``(B, F)``.
+        std: the exploration matrix's element-wise std ``(F, A)``.
+
+    Returns:
+        ``(B, A)`` variances.
+    """
+    return z.square() @ std.square() + SDE_EPS
+
+
+def gsde_log_prob(
+    u: torch.Tensor, mean: torch.Tensor, z: torch.Tensor, std: torch.Tensor
+) -> torch.Tensor:
+    """Log-density of ``a = tanh(u)`` where ``u ~ N(mean, sde_variance(z, std))`` (gSDE's).
+
+    The squashed density of :func:`squashed_log_prob` with ``sigma^2`` the variance of
+    the state-dependent noise (:func:`sde_variance`); shapes ``u, mean (B, A)``,
+    ``z (B, F)``, ``std (F, A)``; returns ``(B,)``.
+    """
+    return squashed_log_prob(u, mean, 0.5 * torch.log(sde_variance(z, std)))
 
 
 # ---------------------------------------------------------------------- networks
@@ -450,6 +545,73 @@ class SquashedGaussianActor(nn.Module):
         return torch.tanh(u), (log_n - log_det).sum(-1)
 
 
+class GSDEActor(nn.Module):
+    """The actor of SAC with gSDE (Raffin, Kober & Stulp 2021, arXiv:2005.05719; SB3's SAC).
+
+    ``z(s)`` are the encoder MLP's last hidden features ``(B, F)``; the mean is
+    ``hardtanh(Linear(z), -2, 2)`` (:data:`SDE_CLIP_MEAN`) and ``log_std`` is a learned
+    ``(F, A)`` matrix (SB3's ``full_std``) initialized to ``log_std_init``, with
+    ``std = exp(log_std)`` or :func:`expln`. An exploration matrix ``theta`` ``(F, A)``
+    has entries ``theta_ij ~ N(0, std_ij^2)``; the pre-squash action is
+    ``u = mean + z @ theta`` and the action ``tanh(u)``, so between two draws of
+    ``theta`` the action is a deterministic, smooth function of the state. Its density
+    given ``s`` is that of ``u ~ N(mean, (z^2) @ (std^2))`` (:func:`gsde_log_prob`).
+
+    The features are learned through the noise and its variance too (SB3's SAC builds
+    its gSDE distribution with ``learn_features=True``; its on-policy agents do not).
+    """
+
+    def __init__(
+        self,
+        observation_space: Any,
+        action_dim: int,
+        hidden: Sequence[int],
+        activation: str,
+        log_std_init: float = -3.0,
+        use_expln: bool = False,
+    ) -> None:
+        super().__init__()
+        from tdlab.deep.nets import make_encoder
+
+        self.action_dim = int(action_dim)
+        self.encoder = make_encoder(observation_space, hidden, activation)
+        self.feature_dim = int(self.encoder.out_dim)
+        self.mu = nn.Linear(self.feature_dim, self.action_dim)
+        self.log_std = nn.Parameter(torch.full((self.feature_dim, self.action_dim), log_std_init))
+        self.use_expln = bool(use_expln)
+
+    def std(self) -> torch.Tensor:
+        """``(F, A)`` element-wise std of the exploration matrix."""
+        return expln(self.log_std) if self.use_expln else torch.exp(self.log_std)
+
+    def features(self, obs: Any) -> tuple[torch.Tensor, torch.Tensor]:
+        """``(z, mean)``: features ``(B, F)`` and the clipped mean ``(B, A)``."""
+        z = self.encoder(obs)
+        return z, F.hardtanh(self.mu(z), -SDE_CLIP_MEAN, SDE_CLIP_MEAN)
+
+    def forward(self, obs: Any) -> tuple[torch.Tensor, torch.Tensor]:
+        """``(mean, z)``; the deterministic action is ``tanh(mean)``."""
+        z, mean = self.features(obs)
+        return mean, z
+
+    def sample(self, obs: Any, eps: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """Reparameterized ``(a, log pi(a|s))`` with one exploration matrix for the batch.
+
+        ``eps`` is standard normal with ``F * A`` entries; ``theta = eps * std`` (so the
+        gradient reaches ``log_std`` through the sample), ``a = tanh(mean + z @ theta)``,
+        and the log-density is :func:`gsde_log_prob`.
+        """
+        z, mean = self.features(obs)
+        std = self.std()
+        u = mean + z @ (eps.reshape(std.shape) * std)
+        return torch.tanh(u), gsde_log_prob(u, mean, z, std)
+
+    def explore(self, obs: Any, theta: torch.Tensor) -> torch.Tensor:
+        """Squashed actions ``(B, A)`` of rows ``obs`` each with its own matrix ``theta[b]``."""
+        z, mean = self.features(obs)
+        return torch.tanh(mean + torch.bmm(z.unsqueeze(1), theta).squeeze(1))
+
+
 class DeterministicPolicy(nn.Module):
     """Observations to the actor's deterministic action in the env's units: ``loc + scale tanh(mu)``.
 
@@ -519,7 +681,13 @@ class SAC:
         packer = self.runner.packer
         with torch.random.fork_rng(devices=[]):
             torch.manual_seed(int(np.random.SeedSequence([self.seed, 0x5AC0]).generate_state(1)[0]))
-            self.actor = SquashedGaussianActor(self.obs_space, A, c.net_arch, c.activation)
+            self.actor: SquashedGaussianActor | GSDEActor
+            if c.use_sde:
+                self.actor = GSDEActor(
+                    self.obs_space, A, c.net_arch, c.activation, c.log_std_init, c.use_expln
+                )
+            else:
+                self.actor = SquashedGaussianActor(self.obs_space, A, c.net_arch, c.activation)
             self.q = TwinQ(self.obs_space, A, c.net_arch, c.activation)
             self.q_target = TwinQ(self.obs_space, A, c.net_arch, c.activation)
         self.actor.to(self.device)
@@ -543,6 +711,10 @@ class SAC:
         self.rng = np.random.default_rng(np.random.SeedSequence([self.seed, 0x5AC1]))
         self.gen = torch.Generator(device=self.device)
         self.gen.manual_seed(int(np.random.SeedSequence([self.seed, 0x5AC2]).generate_state(1)[0]))
+        #: gSDE's exploration matrices, one per env ``(n, F, A)`` (None without gSDE)
+        self.sde_theta: torch.Tensor | None = None
+        if c.use_sde:
+            self.resample_sde()
         self.buffer = ReplayBuffer(
             c.buffer_size, packer.shape, packer.dtype, (A,), np.float32, self.runner.n
         )
@@ -616,7 +788,21 @@ class SAC:
                 squashed = self._sample_squashed(x)
         return self.to_env_action(squashed.cpu().numpy())[0]
 
+    def resample_sde(self) -> None:
+        """Draw new gSDE exploration matrices, ``theta_ij ~ N(0, std_ij^2)``, one per env."""
+        actor = self.actor
+        assert isinstance(actor, GSDEActor)
+        with torch.no_grad():
+            std = actor.std()
+            eps = torch.randn((self.runner.n, *std.shape), generator=self.gen, device=self.device)
+            self.sde_theta = eps * std
+
     def _sample_squashed(self, x: Any) -> torch.Tensor:
+        """Exploratory squashed actions: gSDE's (env ``b``'s matrix for row ``b``) or Gaussian."""
+        if isinstance(self.actor, GSDEActor):
+            theta = self.sde_theta
+            assert theta is not None
+            return self.actor.explore(x, theta[: x.shape[0]])  # act(): one row, env 0's
         mean, log_std = self.actor(x)
         noise = torch.randn(mean.shape, generator=self.gen, device=self.device)
         return torch.tanh(mean + torch.exp(log_std) * noise)
@@ -655,7 +841,13 @@ class SAC:
         c, runner = self.config, self.runner
         obs = runner.obs
         assert obs is not None
-        if self.core.warming_up:
+        if c.use_sde:
+            # SB3's collect_rollouts: new matrices at the start of each burst of train_freq
+            # steps and, with sde_sample_freq > 0, every sde_sample_freq steps inside it
+            i = self.core.vector_steps % c.train_freq
+            if i == 0 or (c.sde_sample_freq > 0 and i % c.sde_sample_freq == 0):
+                self.resample_sde()
+        if self.core.warming_up and not (c.use_sde and c.use_sde_at_warmup):
             squashed = self.rng.uniform(-1.0, 1.0, (runner.n, self.action_dim))
         else:
             with torch.inference_mode():
@@ -686,9 +878,13 @@ class SAC:
         """``gradient_steps`` updates on uniformly replayed batches."""
         B = self.config.batch_size
         t = self.core.burst(gradient_steps)
-        noise = torch.randn(
-            (gradient_steps, 2, B, self.action_dim), generator=self.gen, device=self.device
-        )
+        # white noise: one draw per row, for the actor's sample and for the target's; gSDE:
+        # one fresh exploration matrix per update shared by both (SB3's reset_noise in train)
+        if isinstance(self.actor, GSDEActor):
+            shape: tuple[int, ...] = (1, self.actor.feature_dim, self.action_dim)
+        else:
+            shape = (2, B, self.action_dim)
+        noise = torch.randn((gradient_steps, *shape), generator=self.gen, device=self.device)
         for k in range(gradient_steps):
             self._update(self.core.batch(t, k, gradient_steps), noise[k])
         if self.watch.pending >= CHECK_EVERY:
@@ -697,7 +893,8 @@ class SAC:
     def targets(self, t: dict[str, Any], noise: torch.Tensor, alpha: torch.Tensor) -> torch.Tensor:
         """Soft TD targets ``r + live_discount * (min_i Q'_i(s', a') - alpha log pi(a'|s'))``.
 
-        ``a' = tanh(mu(s') + sigma(s') noise)`` from the current actor; ``noise`` is ``(B, A)``.
+        ``a' = tanh(mu(s') + sigma(s') noise)`` from the current actor; ``noise`` is ``(B, A)``
+        (with gSDE: ``a' = tanh(mu(s') + z(s') @ (noise * std))``, ``noise`` ``(F, A)``).
         """
         with torch.no_grad():
             next_a, next_logp = self.actor.sample(t["next_obs"], noise)
@@ -717,7 +914,7 @@ class SAC:
         alpha = self.log_alpha.detach().exp()  # every loss uses the alpha from before the step
         pi_a, logp = self.actor.sample(t["obs"], noise[0])
         clock.mark("policy")
-        y = self.targets(t, noise[1], alpha)
+        y = self.targets(t, noise[-1], alpha)
         clock.mark("target")
         # critics: 0.5 * (MSE_1 + MSE_2), SB3's loss, is the mean over both critics' errors
         q_loss = (self.q(t["obs"], t["action"]) - y).square().mean()
@@ -769,6 +966,11 @@ class SAC:
             "seed": self.seed,
             "weights": common.module_bytes(self.modules()),
             "log_alpha": np.float64(self.log_alpha.detach().cpu()),
+            **(
+                {"sde_theta": self.sde_theta.detach().cpu().numpy().copy()}
+                if self.sde_theta is not None
+                else {}
+            ),
             "optimizers": {
                 "q": common.optimizer_state(self.q_optimizer),
                 "pi": common.optimizer_state(self.pi_optimizer),
@@ -786,6 +988,17 @@ class SAC:
         common.load_module_bytes(d["weights"], self.modules())
         with torch.no_grad():
             self.log_alpha.fill_(float(d["log_alpha"]))
+        if self.sde_theta is not None:
+            theta = d.get("sde_theta")
+            shape = tuple(self.sde_theta.shape)
+            if theta is None or tuple(np.shape(theta)) != shape:
+                got = "none" if theta is None else f"shape {tuple(np.shape(theta))}"
+                raise ConfigError(
+                    f"the checkpoint's gSDE exploration matrices ({got}) do not fit this "
+                    f"learner's {shape}; resume it with the use_sde, net_arch and num_envs "
+                    f"it was saved with."
+                )
+            self.sde_theta = torch.as_tensor(np.asarray(theta, np.float32), device=self.device)
         common.load_optimizer_state(self.q_optimizer, d["optimizers"]["q"])
         common.load_optimizer_state(self.pi_optimizer, d["optimizers"]["pi"])
         k = self.core.load_state_dict(d)

@@ -55,6 +55,8 @@ clip_range, clip_range_vf   ppo                 same names; ``lin_X``: X with
                                                 linear clip_range gets a warning)
 use_rms_prop                a2c                 ``use_rms_prop``
 ent_coef, target_entropy    sac                 same names (``"auto"``, ``"auto_0.1"``, a number)
+use_sde, sde_sample_freq,   sac                 same names (gSDE, :class:`~tdlab.deep.sac.SACConfig`);
+use_sde_at_warmup                               elsewhere: a warning each
 policy_delay, target_       td3                 same names
 policy_noise, target_
 noise_clip
@@ -75,14 +77,13 @@ policy_kwargs               all                 ``net_arch`` (ppo, a2c: a list o
                                                 or ``dict(pi=L, qf=L)`` with equal L),
                                                 ``activation_fn`` -> ``activation``,
                                                 ``log_std_init`` and ``ortho_init`` (ppo, a2c);
+                                                ``log_std_init`` and ``use_expln`` (sac: gSDE's);
                                                 any other key: a warning ``policy_kwargs.KEY``
 env_kwargs                  (other zoo files)   :attr:`ZooConfig.env_kwargs`
 env_wrapper                 all                 :attr:`ZooConfig.env_wrapper` + a warning (not
                                                 applied)
 frame_stack, vec_env_       all                 a warning each
-wrapper, use_sde, sde_
-sample_freq, use_sde_at_
-warmup, optimize_memory_
+wrapper, optimize_memory_
 usage, replay_buffer_class,
 replay_buffer_kwargs,
 callback, monitor_kwargs
@@ -174,6 +175,9 @@ _SAME_NAME: dict[str, tuple[str, ...]] = {
         "ent_coef",
         "target_update_interval",
         "target_entropy",
+        "use_sde",
+        "sde_sample_freq",
+        "use_sde_at_warmup",
     ),
     "td3": (
         "batch_size",
@@ -190,6 +194,7 @@ _SAME_NAME: dict[str, tuple[str, ...]] = {
 
 _INT_KEYS = frozenset(
     {
+        "sde_sample_freq",
         "n_envs",
         "n_timesteps",
         "batch_size",
@@ -203,7 +208,7 @@ _INT_KEYS = frozenset(
         "policy_delay",
     }
 )
-_BOOL_KEYS = frozenset({"normalize_advantage", "use_rms_prop"})
+_BOOL_KEYS = frozenset({"normalize_advantage", "use_rms_prop", "use_sde", "use_sde_at_warmup"})
 #: Keys that may be None (no clipping / no early stop / -dim(A)).
 _OPTIONAL_KEYS = frozenset({"clip_range_vf", "target_kl", "target_entropy"})
 #: Keys that are a number or a string tdlab reads itself (SAC's "auto" / "auto_0.1").
@@ -212,14 +217,15 @@ _NUMBER_OR_TEXT = frozenset({"ent_coef", "target_entropy"})
 #: Policies tdlab needs nothing for: it picks the network from the observation space.
 _KNOWN_POLICIES = ("MlpPolicy", "CnnPolicy", "MultiInputPolicy")
 
+_NO_SDE = "tdlab has generalized state-dependent exploration (gSDE) for sac only"
 #: Why tdlab leaves a key out (each gets one warning).
 _UNSUPPORTED: dict[str, str] = {
     "env_wrapper": "tdlab does not apply RL-Zoo's env wrappers (ZooConfig.env_wrapper has them)",
     "vec_env_wrapper": "tdlab does not apply RL-Zoo's vector env wrappers",
     "frame_stack": "tdlab does not stack frames",
-    "use_sde": "tdlab has no generalized state-dependent exploration (gSDE)",
-    "sde_sample_freq": "tdlab has no generalized state-dependent exploration (gSDE)",
-    "use_sde_at_warmup": "tdlab has no generalized state-dependent exploration (gSDE)",
+    "use_sde": _NO_SDE,
+    "sde_sample_freq": _NO_SDE,
+    "use_sde_at_warmup": _NO_SDE,
     "optimize_memory_usage": "tdlab's replay buffer has no memory-optimized mode",
     "replay_buffer_class": "tdlab's agents use their own replay buffer",
     "replay_buffer_kwargs": "tdlab's agents use their own replay buffer",
@@ -748,6 +754,12 @@ def _policy_kwargs(e: _Entry, kwargs: Any, hyper: dict[str, Any], on_policy: boo
             hyper["ortho_init"] = v
         elif name == "n_critics" and e.algo in ("sac", "td3") and v == 2:
             pass  # tdlab's twin critics
+        elif name == "log_std_init" and e.algo == "sac":
+            hyper["log_std_init"] = float(e.number(key, v))  # gSDE's initial log std
+        elif name == "use_expln" and e.algo == "sac":
+            if not isinstance(v, bool):
+                raise ConfigError(f"{e.where(key)} is {v!r}; it must be True or False.")
+            hyper["use_expln"] = v
         elif name == "log_std_init":
             e.warn(key, v, f"tdlab's {e.algo} has no state-independent log std (gSDE's)")
         else:
