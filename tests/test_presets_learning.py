@@ -11,6 +11,8 @@ presets' ``reference``. The longer budgets (LunarLander) are in
 
 from __future__ import annotations
 
+import csv
+
 import pytest
 
 import tdlab
@@ -62,3 +64,26 @@ def test_a2c_mountaincar_reaches_minus_110(tmp_path):
     """RL-Zoo's settings: seed 0 measured -104.8 at 48,000 steps (4-6 s of training; seeds 1
     and 2 need 864,000 and 608,000 steps, too long for CI)."""
     assert steps_to_target("a2c/MountainCar-v0", 0, tmp_path, steps=160_000) is not None
+
+
+@pytest.mark.slow
+def test_sac_gsde_mountaincar_continuous_finds_the_flag(tmp_path):
+    """RL-Zoo's settings (gSDE): the first training episode that reaches the flag (return
+    > 0: reaching it pays 100, fuel costs at most 0.1 a step over 999 steps) came at 1,864
+    env steps on seed 0 (3,994 and 6,595 on seeds 1 and 2); the same settings with SAC's white Gaussian noise
+    (use_sde = false) reached no flag in 5,000 steps. The preset's target, a greedy mean of
+    90, took 20,000, 15,000 and 20,000 steps on seeds 0-2 (benchmarks/zoo_table.py;
+    370-560 s of training on a loaded 2-core machine), too long for CI, so the test holds
+    the exploration that gSDE brings."""
+    s = tdlab.train(
+        preset="sac/MountainCarContinuous-v0",
+        seed=0,
+        steps=3_000,
+        eval_freq=3_000,
+        eval_episodes=1,
+        run_dir=tmp_path / "run",
+        plots=False,
+    )
+    assert s["steps"] == 3_000
+    returns = [float(r["return"]) for r in csv.DictReader(open(tmp_path / "run" / "metrics.csv"))]
+    assert max(returns) > 0, returns
