@@ -233,6 +233,7 @@ def test_presets_lists_each_with_its_published_score(capsys):
 def test_presets_name_prints_a_config_that_trains_the_same(capsys, tmp_path):
     code, out, _ = run(capsys, "presets", "td3/Pendulum-v1")
     assert code == 0
+    assert "net_arch = [64, 64]\n" in out  # an array of numbers on one line
     (tmp_path / "p.toml").write_text(out)
     shown = resolve_config({}, tmp_path / "p.toml", [])
     direct = resolve_config({"algo": "td3", "env": "Pendulum-v1"}, None, [], preset="auto")

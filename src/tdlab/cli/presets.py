@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 from typing import Any
 
@@ -38,6 +39,24 @@ def _row(p: Any) -> dict[str, Any]:
     }
 
 
+_SCALAR_ARRAY = re.compile(r"\[\n((?:[ \t]+[^\n\[\]{}]*,\n)+)\]")
+
+
+def inline_arrays(text: str) -> str:
+    r"""TOML text with each array of scalars on one line (tomli_w writes one element per
+    line): ``net_arch = [64, 64]``. Arrays holding arrays or tables are left as they are.
+
+    >>> inline_arrays("a = [\n    64,\n    64,\n]\nb = 1\n")
+    'a = [64, 64]\nb = 1\n'
+    """
+
+    def one_line(m: re.Match[str]) -> str:
+        items = [line.strip()[:-1] for line in m.group(1).splitlines()]
+        return "[" + ", ".join(items) + "]"
+
+    return _SCALAR_ARRAY.sub(one_line, text)
+
+
 def cmd_presets(args: argparse.Namespace) -> int:
     """``tdlab presets [NAME]``: the presets, or one of them as a run config."""
     from tdlab import presets
@@ -60,7 +79,7 @@ def cmd_presets(args: argparse.Namespace) -> int:
         if p.checked:
             print(f"# checked: {p.checked}")
         print(f"# train with it: tdlab train {p.algo} {p.env}")
-        print(tomli_w.dumps(ordered), end="")
+        print(inline_arrays(tomli_w.dumps(ordered)), end="")
         return 0
     rows = [p for p in presets.all_presets().values() if args.algo in (None, p.algo)]
     if args.algo is not None and not rows:
