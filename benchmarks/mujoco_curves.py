@@ -178,10 +178,17 @@ def main() -> None:
     ap.add_argument("--env", choices=["HalfCheetah-v5", "Hopper-v5"], required=True)
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--steps", type=int, default=100_000)
+    ap.add_argument(
+        "--only-seed",
+        type=int,
+        default=None,
+        help="train this one seed (e.g. two processes on two seeds); the table covers --seeds",
+    )
     ap.add_argument("--report", action="store_true", help="only print the table")
     args = ap.parse_args()
     if not args.report:
-        for seed in range(args.seeds):
+        seeds = range(args.seeds) if args.only_seed is None else [args.only_seed]
+        for seed in seeds:
             train_one(args.runs_dir, args.algo, args.env, seed, args.steps)
     result = report(args.runs_dir, args.algo, args.env, args.seeds)
     data = json.loads(RESULTS.read_text()) if RESULTS.is_file() else {}
