@@ -19,6 +19,8 @@ from the authors' published per-seed data; see :data:`REFERENCES`):
 * SAC: Tianshou's MuJoCo benchmark (``thu-ml/tianshou`` at commit 39acf20,
   ``examples/mujoco/benchmark/*-v3/sac/test_rew_10seeds.csv``, 10 seeds, fixed
   alpha 0.2; RL-Zoo's auto-tuned SAC is lower at these budgets).
+* RL-Zoo's own trained agents (:data:`ZOO_AGENT`): the same hyperparameters as these
+  runs, so the closest comparison, but one seed each (Hopper's swings widely).
 * PPO: OpenAI Baselines' ppo2 1M-step benchmark curves (6 seeds, training-episode
   returns, read from the SVG of ``benchmarks_mujoco1M.htm``); no deterministic
   evaluation of a 1M-budget PPO is published at these budgets.
@@ -98,6 +100,25 @@ REFERENCES: dict[tuple[str, str], dict[int, tuple[float, str]]] = {
 }
 
 
+#: RL-Zoo's own trained agents at the same hyperparameters (the closest comparison, but
+#: one seed): ``github.com/DLR-RM/rl-trained-agents`` ``ALGO/ENV-v3_1/evaluations.npz``
+#: (seed 594371, 20 deterministic episodes per evaluation, v3 envs), the row at each budget.
+ZOO_AGENT: dict[tuple[str, str], dict[int, float]] = {
+    ("sac", "HalfCheetah-v5"): dict(
+        zip(BUDGETS, (3044, 4961, 6701, 7197, 8647, 9537), strict=True)
+    ),
+    ("sac", "Hopper-v5"): dict(zip(BUDGETS, (452, 897, 3052, 1540, 3137, 2279), strict=True)),
+    ("td3", "HalfCheetah-v5"): dict(
+        zip(BUDGETS, (3309, 5217, 7231, 8488, 9550, 10385), strict=True)
+    ),
+    ("td3", "Hopper-v5"): dict(zip(BUDGETS, (351, 350, 1432, 2671, 3534, 3607), strict=True)),
+    ("ppo", "HalfCheetah-v5"): dict(
+        zip(BUDGETS, (1682, 2779, 3464, 4189, 5233, 5728), strict=True)
+    ),
+    ("ppo", "Hopper-v5"): dict(zip(BUDGETS, (984, 234, 892, 984, 34, 2335), strict=True)),
+}
+
+
 def run_dir(runs: Path, algo: str, env: str, seed: int) -> Path:
     return runs / f"{algo}_{env}_s{seed}"
 
@@ -141,6 +162,7 @@ def report(runs: Path, algo: str, env: str, seeds: int) -> dict[str, Any]:
     per_seed = [evals(run_dir(runs, algo, env, s)) for s in range(seeds)]
     rows = []
     refs = REFERENCES.get((algo, env), {})
+    zoo = ZOO_AGENT.get((algo, env), {})
     for b in BUDGETS:
         values = [e[b] for e in per_seed if b in e]
         if not values:
@@ -155,6 +177,7 @@ def report(runs: Path, algo: str, env: str, seeds: int) -> dict[str, Any]:
                 "max": float(np.max(values)),
                 "reference": None if ref is None else ref[0],
                 "reference_source": None if ref is None else ref[1],
+                "rl_zoo_agent": zoo.get(b),
             }
         )
     print(f"{algo} on {env} (RL-Zoo settings, {seeds} seeds asked):")
@@ -164,6 +187,8 @@ def report(runs: Path, algo: str, env: str, seeds: int) -> dict[str, Any]:
             if r["reference"] is None
             else f"   published {r['reference']:,.0f} ({r['reference_source']})"
         )
+        if r["rl_zoo_agent"] is not None:
+            ref += f"; RL-Zoo's agent {r['rl_zoo_agent']:,.0f} (1 seed)"
         print(
             f"  {r['steps']:>9,} steps  {r['mean']:8.1f}  ({r['min']:.0f} to {r['max']:.0f}, "
             f"{r['seeds']} seeds){ref}"
