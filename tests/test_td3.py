@@ -286,7 +286,7 @@ def test_state_dict_round_trip_restores_the_learner(tmp_path):
     b._train(2)
     for name, m in a.modules().items():
         assert _same(_params(m), _params(b.modules()[name])), name
-    assert np.array_equal(a.act(obs[0], deterministic=False), b.act(obs[0], deterministic=False))
+    assert a.rng.bit_generator.state == b.rng.bit_generator.state
     b.learn(total_steps=700)
     assert b.steps == 700
 
@@ -458,11 +458,11 @@ def test_ou_noise_is_the_sde_discretised_as_sb3_does():
     correlated with coefficient r (stationary); checked over 4,000 independent processes."""
     agent = _ou_agent()
     c = agent.config
-    mu = np.zeros((4000, 1))
+    mu, ou = np.zeros((4000, 1)), np.zeros((4000, 1))
     xs = []
     for _ in range(300):
-        agent._explore(mu)
-        xs.append(agent._ou.copy())
+        agent._explore(mu, ou=ou)
+        xs.append(ou.copy())
     xs = np.array(xs)[:, :, 0]
     r = 1 - c.noise_theta * c.noise_dt
     n = np.arange(1, 301)
@@ -481,6 +481,55 @@ def test_ou_noise_restarts_when_an_episode_ends():
     assert np.all(agent._ou != 0)
     agent.learn(total_steps=200 * 2)
     assert np.all(agent._ou == 0)
+
+
+def _actor_weights(agent):
+    return [p.detach().clone() for p in agent.actor.parameters()]
+
+
+def test_a_loaded_learner_goes_on_as_a_fresh_one_loaded_from_the_same_checkpoint():
+    """Loading restarts the episodes and their noise processes, whatever the learner did
+    before: one that trained first and a new one continue identically."""
+    a = _ou_agent(learning_starts=10)
+    a.learn(total_steps=60)
+    d = a.state_dict()
+    fresh, used = _ou_agent(learning_starts=10), _ou_agent(learning_starts=10)
+    used.learn(total_steps=40)
+    assert np.all(used._ou != 0)
+    fresh.load_state_dict(d)
+    used.load_state_dict(d)
+    assert np.all(used._ou == 0)
+    fresh.learn(total_steps=120)
+    used.learn(total_steps=120)
+    for x, y in zip(_actor_weights(fresh), _actor_weights(used), strict=True):
+        assert torch.equal(x, y)
+
+
+@pytest.mark.parametrize("noise_type", ["normal", "ornstein-uhlenbeck"])
+def test_acting_with_noise_never_changes_learning(noise_type):
+    """act(obs, deterministic=False) draws from its own generator and noise process."""
+    runs = []
+    for acting in (False, True):
+        agent = tdlab.make_agent(
+            "td3",
+            gym.make("Pendulum-v1"),
+            noise_type=noise_type,
+            action_noise=0.5,
+            net_arch=[8],
+            learning_starts=10,
+            num_envs=2,
+        )
+        obs = agent.env.reset(seed=0)[0] if hasattr(agent, "env") else None
+        for n in (30, 60, 90):
+            agent.learn(total_steps=n)
+            if acting:
+                for _ in range(5):
+                    agent.act(obs, deterministic=False)
+        runs.append((_actor_weights(agent), agent._ou.copy()))
+    (w0, ou0), (w1, ou1) = runs
+    assert np.array_equal(ou0, ou1)
+    for x, y in zip(w0, w1, strict=True):
+        assert torch.equal(x, y)
 
 
 def test_noise_type_is_checked():

@@ -285,7 +285,12 @@ class TD3:
             [self.q, self.actor], [self.q_target, self.actor_target], c.tau
         )
         self.rng = np.random.default_rng(np.random.SeedSequence([self.seed, 0x7D31]))
-        self._ou: np.ndarray | None = None  # the Ornstein-Uhlenbeck noise's values, (B, A)
+        # the Ornstein-Uhlenbeck processes' values: one per env for training (zero at the
+        # start, at each episode's end and after a load, whose episodes restart), and act()'s
+        # own with its own generator, so that acting never changes learning
+        self._ou = np.zeros((self.runner.n, A))
+        self._act_ou = np.zeros((1, A))
+        self._act_rng = np.random.default_rng(np.random.SeedSequence([self.seed, 0x7D33]))
         self.gen = torch.Generator(device=self.device)
         self.gen.manual_seed(int(np.random.SeedSequence([self.seed, 0x7D32]).generate_state(1)[0]))
         self.buffer = ReplayBuffer(
@@ -350,27 +355,30 @@ class TD3:
         with torch.inference_mode():
             return self.actor(self.runner.packer.to_tensor(packed, self.device)).cpu().numpy()
 
-    def _explore(self, mu: np.ndarray) -> np.ndarray:
+    def _explore(
+        self, mu: np.ndarray, rng: np.random.Generator | None = None, ou: np.ndarray | None = None
+    ) -> np.ndarray:
         """``clip(mu + noise, -1, 1)``: Gaussian ``N(0, action_noise^2)``, or the next value
-        of each env's Ornstein-Uhlenbeck process (``noise_type``); ``mu`` without noise."""
+        of each row's Ornstein-Uhlenbeck process (``noise_type``; ``ou`` ``(B, A)`` is
+        advanced in place); ``mu`` without noise. ``rng`` and ``ou`` default to training's.
+
+        During the ``learning_starts`` warm-up the actions are uniform and the processes do
+        not move (SB3 adds its noise to the random warm-up actions too, so its process is
+        already running at the first policy step; with the default warm-up of 100 steps
+        against a mixing time of ``1 / (theta dt)`` = 667 steps the difference is small).
+        """
         c = self.config
         sigma = c.action_noise
         if sigma == 0:
             return mu
+        rng = self.rng if rng is None else rng
         if c.noise_type == "normal":
-            return np.clip(mu + self.rng.normal(0.0, sigma, mu.shape), -1.0, 1.0)
-        x = self._ou_state(mu.shape)
-        x += -c.noise_theta * x * c.noise_dt + sigma * math.sqrt(c.noise_dt) * self.rng.normal(
+            return np.clip(mu + rng.normal(0.0, sigma, mu.shape), -1.0, 1.0)
+        x = self._ou if ou is None else ou
+        x += -c.noise_theta * x * c.noise_dt + sigma * math.sqrt(c.noise_dt) * rng.normal(
             0.0, 1.0, mu.shape
         )
         return np.clip(mu + x, -1.0, 1.0)
-
-    def _ou_state(self, shape: tuple[int, ...]) -> np.ndarray:
-        """The Ornstein-Uhlenbeck processes' values ``(B, A)``, zero at the start (and after a
-        resume, whose episodes restart too)."""
-        if self._ou is None or self._ou.shape != shape:
-            self._ou = np.zeros(shape)
-        return self._ou
 
     def act(self, obs: Any, deterministic: bool = True) -> np.ndarray:
         """The action for one observation: ``mu(s)`` rescaled, or with exploration noise."""
@@ -378,7 +386,9 @@ class TD3:
         x = self.runner.packer.to_tensor(self.runner.packer.pack(batch), self.device)
         with torch.inference_mode():
             mu = self.actor(x).cpu().numpy().astype(np.float64)
-        return self.to_env_action(mu if deterministic else self._explore(mu))[0]
+        if deterministic:
+            return self.to_env_action(mu)[0]
+        return self.to_env_action(self._explore(mu, self._act_rng, self._act_ou))[0]
 
     def policy_module(self) -> nn.Module:
         """The network mapping a batch of observations to deterministic env actions (export)."""
@@ -426,8 +436,7 @@ class TD3:
         _, reward, term, trunc, real_next, _, rows = runner.step(
             self.to_env_action(squashed), wall0
         )
-        if self._ou is not None:  # a finished episode's process restarts at 0
-            self._ou[np.asarray(term) | np.asarray(trunc)] = 0.0
+        self._ou[np.asarray(term) | np.asarray(trunc)] = 0.0  # a finished episode's restarts
         self.buffer.add(obs, squashed, reward, real_next, term, trunc, c.gamma, check=False)
         g = self.core.stored()
         if g:
@@ -548,6 +557,7 @@ class TD3:
         self.train_seconds = float(k["train_seconds"])
         self.last_losses = {str(n): float(v) for n, v in dict(k["last_losses"]).items()}
         self.watch.clear()
+        self._ou[:] = 0.0  # the episodes restart, and so do their noise processes
 
     def close(self) -> None:
         self.runner.close()
