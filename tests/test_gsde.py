@@ -252,6 +252,19 @@ def test_a_checkpoint_without_gsde_is_refused_by_a_gsde_learner():
         sde_agent().load_state_dict(plain.state_dict())
 
 
+def test_a_checkpoint_with_other_exploration_matrices_is_refused_in_one_sentence():
+    """Same networks, another number of envs: the weights fit, the matrices do not."""
+    one = sde_agent(num_envs=1)
+    with pytest.raises(ConfigError, match="gSDE exploration matrices") as e:
+        sde_agent(num_envs=2).load_state_dict(one.state_dict())
+    assert "(1, 16, 1)" in str(e.value) and "(2, 16, 1)" in str(e.value)
+
+
+def test_gsde_settings_without_use_sde_warn_that_they_do_nothing():
+    with pytest.warns(UserWarning, match="use_expln, sde_sample_freq|sde_sample_freq, use_expln"):
+        tdlab.make_agent("sac", "Pendulum-v1", use_expln=True, sde_sample_freq=4)
+
+
 # ---------------------------------------------------------------------- bad input
 @pytest.mark.parametrize(
     ("hp", "needle"),
@@ -259,9 +272,9 @@ def test_a_checkpoint_without_gsde_is_refused_by_a_gsde_learner():
         ({"sde_sample_freq": 0}, "sde_sample_freq must be a whole number >= 1"),
         ({"sde_sample_freq": -2}, "sde_sample_freq must be a whole number >= 1"),
         ({"sde_sample_freq": 2.5}, "sde_sample_freq must be a whole number >= 1"),
-        ({"use_sde": "yes"}, "use_sde must be true or false"),
-        ({"use_expln": 1}, "use_expln must be true or false"),
-        ({"use_sde_at_warmup": None}, "use_sde_at_warmup must be true or false"),
+        ({"use_sde": "yes"}, "use_sde must be True or False"),
+        ({"use_expln": 1}, "use_expln must be True or False"),
+        ({"use_sde_at_warmup": None}, "use_sde_at_warmup must be True or False"),
         ({"log_std_init": float("nan")}, "log_std_init must be a finite number"),
         ({"log_std_init": "low"}, "log_std_init must be a finite number"),
     ],

@@ -296,7 +296,7 @@ def test_state_dict_round_trip_restores_the_learner(tmp_path):
         for pa, pb in zip(m.parameters(), b.modules()[name].parameters(), strict=True):
             assert torch.equal(pa, pb), name
     assert b.alpha == a.alpha
-    assert np.array_equal(a.act(obs[0], deterministic=False), b.act(obs[0], deterministic=False))
+    assert torch.equal(a.gen.get_state(), b.gen.get_state())
     b.learn(total_steps=700)  # and learning continues
     assert b.steps == 700
 
@@ -434,6 +434,23 @@ def test_an_interrupted_run_resumes_from_its_checkpoint(tmp_path):
     # episode 1 (steps 200-400) was in flight at the step-300 checkpoint: after the resume the
     # envs restart there, so the next episode ends at step 500; no row is duplicated or lost
     assert [(int(r["episode"]), int(r["step"])) for r in rows] == [(0, 200), (1, 500)]
+
+
+@pytest.mark.parametrize("use_sde", [False, True])
+def test_acting_with_noise_never_changes_learning(use_sde):
+    """act(obs, deterministic=False) draws from its own generator (gSDE: reads env 0's matrix)."""
+    runs = []
+    for acting in (False, True):
+        agent = tdlab.make_agent("sac", "Pendulum-v1", use_sde=use_sde, **FAST)
+        obs = np.zeros(3, dtype=np.float32)
+        for n in (60, 120):
+            agent.learn(total_steps=n)
+            if acting:
+                for _ in range(5):
+                    agent.act(obs, deterministic=False)
+        runs.append([p.detach().clone() for p in agent.actor.parameters()])
+    for x, y in zip(*runs, strict=True):
+        assert torch.equal(x, y)
 
 
 # ---------------------------------------------------------------------- learning

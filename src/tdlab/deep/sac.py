@@ -79,6 +79,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import warnings
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -94,6 +95,7 @@ from tdlab.deep.common import (
     check_positive,
 )
 from tdlab.errors import ConfigError, MissingDependencyError
+from tdlab.validate import check_bool, check_finite
 
 try:
     import torch
@@ -151,9 +153,10 @@ class SACConfig:
             & Stulp 2021) instead of independent Gaussian noise at every step: the noise is
             ``z(s) @ theta``, linear in the actor's last hidden features ``z(s)``, with an
             exploration matrix ``theta`` held fixed between resamples.
-        sde_sample_freq: with ``use_sde``, vector env steps between two draws of the
-            exploration matrices (>= 1), or -1 for one draw at the start of each burst of
-            ``train_freq`` steps only (SB3's default).
+        sde_sample_freq: with ``use_sde``, the exploration matrices are drawn at the start
+            of each burst of ``train_freq`` vector env steps and, when this is >= 1, every
+            that many steps inside the burst (the count restarts with each burst, as SB3's
+            ``collect_rollouts``); -1 (SB3's default): only at the start of each burst.
         log_std_init: with ``use_sde``, the initial value of every entry of the learned
             ``log_std`` matrix (features x actions); unused without gSDE.
         use_expln: with ``use_sde``, the std is ``expln(log_std)`` (``exp(x)`` for x <= 0,
@@ -217,9 +220,7 @@ class SACConfig:
         check_choice("vectorization", self.vectorization, ("sync", "async"))
         check_positive("torch_threads", self.torch_threads, integer=True, allow_zero=True)
         for flag in ("use_sde", "use_expln", "use_sde_at_warmup"):
-            if not isinstance(getattr(self, flag), (bool, np.bool_)):
-                raise ConfigError(f"{flag} must be true or false, got {getattr(self, flag)!r}.")
-            setattr(self, flag, bool(getattr(self, flag)))
+            setattr(self, flag, check_bool(flag, getattr(self, flag)))
         f = self.sde_sample_freq
         if isinstance(f, bool) or not isinstance(f, (int, np.integer)) or not (f == -1 or f >= 1):
             raise ConfigError(
@@ -227,12 +228,24 @@ class SACConfig:
                 f"exploration matrix) or -1 (one draw per burst of train_freq steps), got {f!r}."
             )
         self.sde_sample_freq = int(f)
-        x = self.log_std_init
-        if isinstance(x, bool) or not isinstance(x, (int, float, np.integer, np.floating)):
-            raise ConfigError(f"log_std_init must be a finite number, got {x!r}.")
-        if not math.isfinite(float(x)):
-            raise ConfigError(f"log_std_init must be a finite number, got {x!r}.")
-        self.log_std_init = float(x)
+        self.log_std_init = check_finite("log_std_init", self.log_std_init)
+        if not self.use_sde:
+            unused = [
+                k
+                for k, default in (
+                    ("sde_sample_freq", -1),
+                    ("log_std_init", -3.0),
+                    ("use_expln", False),
+                    ("use_sde_at_warmup", False),
+                )
+                if getattr(self, k) != default
+            ]
+            if unused:
+                warnings.warn(
+                    f"{', '.join(unused)} only matter{'s' if len(unused) == 1 else ''} with "
+                    f"use_sde = true (gSDE); this SAC explores with white Gaussian noise.",
+                    stacklevel=3,
+                )
 
 
 def _ent_coef(value: Any) -> tuple[bool, float]:
@@ -711,6 +724,11 @@ class SAC:
         self.rng = np.random.default_rng(np.random.SeedSequence([self.seed, 0x5AC1]))
         self.gen = torch.Generator(device=self.device)
         self.gen.manual_seed(int(np.random.SeedSequence([self.seed, 0x5AC2]).generate_state(1)[0]))
+        # act(deterministic=False) draws from its own generator: acting never changes learning
+        self._act_gen = torch.Generator(device=self.device)
+        self._act_gen.manual_seed(
+            int(np.random.SeedSequence([self.seed, 0x5AC3]).generate_state(1)[0])
+        )
         #: gSDE's exploration matrices, one per env ``(n, F, A)`` (None without gSDE)
         self.sde_theta: torch.Tensor | None = None
         if c.use_sde:
@@ -785,7 +803,7 @@ class SAC:
                 mean, _ = self.actor(x)
                 squashed = torch.tanh(mean)
             else:
-                squashed = self._sample_squashed(x)
+                squashed = self._sample_squashed(x, self._act_gen)
         return self.to_env_action(squashed.cpu().numpy())[0]
 
     def resample_sde(self) -> None:
@@ -797,14 +815,17 @@ class SAC:
             eps = torch.randn((self.runner.n, *std.shape), generator=self.gen, device=self.device)
             self.sde_theta = eps * std
 
-    def _sample_squashed(self, x: Any) -> torch.Tensor:
-        """Exploratory squashed actions: gSDE's (env ``b``'s matrix for row ``b``) or Gaussian."""
+    def _sample_squashed(self, x: Any, gen: torch.Generator | None = None) -> torch.Tensor:
+        """Exploratory squashed actions: gSDE's (env ``b``'s matrix for row ``b``) or Gaussian
+        (noise from ``gen``, by default training's generator)."""
         if isinstance(self.actor, GSDEActor):
             theta = self.sde_theta
             assert theta is not None
             return self.actor.explore(x, theta[: x.shape[0]])  # act(): one row, env 0's
         mean, log_std = self.actor(x)
-        noise = torch.randn(mean.shape, generator=self.gen, device=self.device)
+        noise = torch.randn(
+            mean.shape, generator=self.gen if gen is None else gen, device=self.device
+        )
         return torch.tanh(mean + torch.exp(log_std) * noise)
 
     def policy_module(self) -> nn.Module:
