@@ -532,6 +532,11 @@ def test_acting_with_noise_never_changes_learning(noise_type):
         assert torch.equal(x, y)
 
 
+def test_ou_settings_with_gaussian_noise_warn_that_they_do_nothing():
+    with pytest.warns(UserWarning, match="noise_theta and noise_dt only matter"):
+        tdlab.make_agent("td3", gym.make("Pendulum-v1"), noise_theta=0.3, net_arch=[8])
+
+
 def test_noise_type_is_checked():
     with pytest.raises(ConfigError, match="noise_type"):
         tdlab.make_agent("td3", gym.make("Pendulum-v1"), noise_type="pink")

@@ -48,6 +48,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import warnings
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -155,6 +156,12 @@ class TD3Config:
         check_choice("noise_type", self.noise_type, NOISE_TYPES)
         check_positive("noise_theta", self.noise_theta)
         check_positive("noise_dt", self.noise_dt)
+        if self.noise_type == "normal" and (self.noise_theta, self.noise_dt) != (0.15, 1e-2):
+            warnings.warn(
+                "noise_theta and noise_dt only matter with noise_type = 'ornstein-uhlenbeck'; "
+                "this TD3 adds white Gaussian noise.",
+                stacklevel=3,
+            )
         self.net_arch = check_hidden("net_arch", self.net_arch)
         common.check_clip("max_grad_norm", self.max_grad_norm)
         check_positive("num_envs", self.num_envs, integer=True)
