@@ -48,6 +48,7 @@ SB3_DEFAULTS: dict[str, dict[str, Any]] = {
         "policy_delay": 2,
         "target_policy_noise": 0.2,
         "target_noise_clip": 0.5,
+        "action_noise": 0.0,  # SB3: none (tdlab's default is 0.1)
         "net_arch": [400, 300],
     },
 }
@@ -58,21 +59,31 @@ def sb3_offpolicy_model(algo: str, env: Any, hyper: dict[str, Any], seed: int) -
 
     ``net_arch`` becomes ``policy_kwargs``; TD3's ``action_noise`` (a standard deviation
     as a fraction of the half-range, tdlab's convention) becomes SB3's
-    ``NormalActionNoise``. One torch thread and the CPU, as tdlab's side runs.
+    ``NormalActionNoise``, or with ``noise_type = "ornstein-uhlenbeck"`` its
+    ``OrnsteinUhlenbeckActionNoise`` (``noise_theta``, ``noise_dt``); 0 is none. One
+    torch thread and the CPU, as tdlab's side runs.
     """
     import gymnasium as gym
     import torch
     from stable_baselines3 import SAC, TD3
-    from stable_baselines3.common.noise import NormalActionNoise
+    from stable_baselines3.common.noise import NormalActionNoise, OrnsteinUhlenbeckActionNoise
 
     torch.set_num_threads(1)
     hyper = dict(hyper)
     arch = hyper.pop("net_arch")
     env = gym.make(env) if isinstance(env, str) else env
-    if algo == "td3" and "action_noise" in hyper:
+    if algo == "td3":
         n = int(np.prod(env.action_space.shape))
-        sigma = hyper.pop("action_noise")
-        hyper["action_noise"] = NormalActionNoise(np.zeros(n), sigma * np.ones(n))
+        sigma = float(hyper.pop("action_noise", 0.0))
+        kind = hyper.pop("noise_type", "normal")
+        theta, dt = hyper.pop("noise_theta", 0.15), hyper.pop("noise_dt", 1e-2)
+        zero, scale = np.zeros(n), sigma * np.ones(n)
+        if sigma == 0:
+            hyper["action_noise"] = None
+        elif kind == "normal":
+            hyper["action_noise"] = NormalActionNoise(zero, scale)
+        else:
+            hyper["action_noise"] = OrnsteinUhlenbeckActionNoise(zero, scale, theta=theta, dt=dt)
     cls = {"sac": SAC, "td3": TD3}[algo]
     return cls(
         "MlpPolicy",

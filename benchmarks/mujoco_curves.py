@@ -211,6 +211,8 @@ def main() -> None:
     )
     ap.add_argument("--report", action="store_true", help="only print the table")
     args = ap.parse_args()
+    if args.only_seed is not None and not 0 <= args.only_seed < args.seeds:
+        ap.error(f"--only-seed {args.only_seed} is outside the table's seeds 0-{args.seeds - 1}.")
     if not args.report:
         seeds = range(args.seeds) if args.only_seed is None else [args.only_seed]
         for seed in seeds:
