@@ -21,9 +21,10 @@ from the authors' published per-seed data; see :data:`REFERENCES`):
   alpha 0.2; RL-Zoo's auto-tuned SAC is lower at these budgets).
 * RL-Zoo's own trained agents (:data:`ZOO_AGENT`): the same hyperparameters as these
   runs, so the closest comparison, but one seed each (Hopper's swings widely).
-* PPO: OpenAI Baselines' ppo2 1M-step benchmark curves (6 seeds, training-episode
-  returns, read from the SVG of ``benchmarks_mujoco1M.htm``); no deterministic
-  evaluation of a 1M-budget PPO is published at these budgets.
+* PPO: Tianshou's MuJoCo benchmark as for SAC (``*-v3/ppo/test_rew_10seeds.csv``, 10
+  seeds; its test episodes sample from the policy, and its learning rate decays over 3M
+  steps); no deterministic evaluation of a 1M-budget PPO is published at these budgets
+  (OpenAI Baselines' ppo2 curves are training-episode returns of untuned settings).
 
 Run: ``python benchmarks/mujoco_curves.py --runs-dir /work/runs/mujoco --algo sac
 --env HalfCheetah-v5 --seeds 3 --steps 100000``; ``--report`` prints the table from
@@ -75,21 +76,24 @@ REFERENCES: dict[tuple[str, str], dict[int, tuple[float, str]]] = {
         500_000: (10410, "Tianshou, 10 seeds"),
         1_000_000: (12122, "Tianshou, 10 seeds"),
     },
-    # PPO: Baselines ppo2 at its default (untuned) settings, training-episode returns;
-    # RL-Zoo's tuned PPO (what these runs use) reaches 5,819 / 2,410 at 1M on one seed.
+    # PPO: Tianshou's PPO (64 envs, 64-64 tanh nets, observation normalization, lr decayed
+    # over 3M steps), evaluated with sampled actions, interpolated between its 30,720-step
+    # evaluation points; RL-Zoo's tuned PPO (what these runs use) is in ZOO_AGENT.
     ("ppo", "HalfCheetah-v5"): {
-        100_000: (109, "Baselines ppo2, 6 seeds, training returns"),
-        200_000: (835, "Baselines ppo2, 6 seeds, training returns"),
-        300_000: (1117, "Baselines ppo2, 6 seeds, training returns"),
-        500_000: (1418, "Baselines ppo2, 6 seeds, training returns"),
-        1_000_000: (1669, "Baselines ppo2, 6 seeds, training returns"),
+        50_000: (221, "Tianshou, 10 seeds, sampled actions"),
+        100_000: (1027, "Tianshou, 10 seeds, sampled actions"),
+        200_000: (2704, "Tianshou, 10 seeds, sampled actions"),
+        300_000: (3853, "Tianshou, 10 seeds, sampled actions"),
+        500_000: (4883, "Tianshou, 10 seeds, sampled actions"),
+        1_000_000: (5708, "Tianshou, 10 seeds, sampled actions"),
     },
     ("ppo", "Hopper-v5"): {
-        100_000: (573, "Baselines ppo2, 6 seeds, training returns"),
-        200_000: (1209, "Baselines ppo2, 6 seeds, training returns"),
-        300_000: (1885, "Baselines ppo2, 6 seeds, training returns"),
-        500_000: (1950, "Baselines ppo2, 6 seeds, training returns"),
-        1_000_000: (2316, "Baselines ppo2, 6 seeds, training returns"),
+        50_000: (298, "Tianshou, 10 seeds, sampled actions"),
+        100_000: (377, "Tianshou, 10 seeds, sampled actions"),
+        200_000: (528, "Tianshou, 10 seeds, sampled actions"),
+        300_000: (867, "Tianshou, 10 seeds, sampled actions"),
+        500_000: (2045, "Tianshou, 10 seeds, sampled actions"),
+        1_000_000: (2432, "Tianshou, 10 seeds, sampled actions"),
     },
     ("sac", "Hopper-v5"): {
         50_000: (851, "Tianshou, 10 seeds"),
