@@ -746,20 +746,14 @@ def _policy_kwargs(e: _Entry, kwargs: Any, hyper: dict[str, Any], on_policy: boo
                     f"{', '.join('nn.' + a for a in ACTIVATIONS)}."
                 )
             hyper["activation"] = v.name
-        elif name == "log_std_init" and on_policy:
+        elif name == "log_std_init" and (on_policy or e.algo == "sac"):  # sac: gSDE's
             hyper["log_std_init"] = float(e.number(key, v))
-        elif name == "ortho_init" and on_policy:
+        elif (name == "ortho_init" and on_policy) or (name == "use_expln" and e.algo == "sac"):
             if not isinstance(v, bool):
                 raise ConfigError(f"{e.where(key)} is {v!r}; it must be True or False.")
-            hyper["ortho_init"] = v
+            hyper[name] = v
         elif name == "n_critics" and e.algo in ("sac", "td3") and v == 2:
             pass  # tdlab's twin critics
-        elif name == "log_std_init" and e.algo == "sac":
-            hyper["log_std_init"] = float(e.number(key, v))  # gSDE's initial log std
-        elif name == "use_expln" and e.algo == "sac":
-            if not isinstance(v, bool):
-                raise ConfigError(f"{e.where(key)} is {v!r}; it must be True or False.")
-            hyper["use_expln"] = v
         elif name == "log_std_init":
             e.warn(key, v, f"tdlab's {e.algo} has no state-independent log std (gSDE's)")
         else:
